@@ -1,6 +1,7 @@
 """Face-milling generation: blade profile, gear placement from the blank, meshing equation,
 settings summaries, flank grids and their error checks."""
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -98,7 +99,12 @@ def test_summary_roundtrip_and_conjugate_meshing_at_P(f3):
     assert abs(f / v) < 1e-12
     rng = np.random.default_rng(1)
     s, th, psi = rng.uniform(0, 5e-3, 20), rng.uniform(-0.2, 0.2, 20), rng.uniform(-0.3, 0.3, 20)
-    for gen in (g, p):
+    # modified roll about a roll centre psi_0: nominal roll and ratio at psi_0
+    pm = replace(p, roll_C=0.01, roll_D=0.02, roll_centre=0.05)
+    phi, dphi = pm.roll(np.array([0.05, 0.0]))
+    assert np.allclose([phi[0], dphi[0]], [0.05 * p.ratio, p.ratio], rtol=1e-14)
+    assert abs(phi[1] - p.ratio * (-0.01 * 0.05**2 + 0.02 * 0.05**3)) < 1e-15
+    for gen in (g, p, pm):
         back = M.generator_from_summary(M.summary_from_generator(gen))
         a, b = gen.work_point(s, th, psi), back.work_point(s, th, psi)
         assert np.allclose(a[0], b[0], atol=1e-14) and np.allclose(a[1], b[1], atol=1e-12)
@@ -159,10 +165,12 @@ def test_explicit_case_summary_reproduces_generator(f3):
     _, pair = f3
     g = M.formate_gear_generator(pair, "drive")
     p = M.mismatch_cutter(M.conjugate_pinion_generator(pair, g, "drive"), 2e-3, a_p=-1.0)
+    p = replace(p, roll_C=0.01, roll_D=0.02, roll_centre=0.05)
     s = M.summary_from_generator(p).as_dict()
     length = {"radial_setting", "blank_offset", "sliding_base", "machine_centre_to_back",
               "point_radius", "edge_radius", "profile_vertex"}
-    angle = {"cradle_angle", "tilt", "swivel", "machine_root_angle", "phase", "blade_angle", "blade_phase"}
+    angle = {"cradle_angle", "tilt", "swivel", "machine_root_angle", "phase", "blade_angle", "blade_phase",
+             "roll_centre"}
     case = {k: (v * 1e3 if k in length else np.degrees(v) if k in angle else v) for k, v in s.items()}
     case["sigma"], case["normal_sign"] = int(case["sigma"]), int(case["normal_sign"])
     case["s_mean"], case["theta_mean"] = p.meta["s_P"] * 1e3, 0.0

@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hypoidlab.config import ConfigError
 from hypoidlab.geometry.hypoid import machine as M
 from hypoidlab.geometry.hypoid import surfaces as S
 from hypoidlab.geometry.hypoid import tca as T
@@ -28,7 +29,8 @@ def design():
 def _grids(pair, gear, pinion, side, n=(17, 25)):
     clearance = pair.pinion.h_fm - pair.gear.h_am
     gg, _, ig = S.flank_grid(gear, pair.gear, "gear", side, *n)
-    gp, _, ip = S.flank_grid(pinion, pair.pinion, "pinion", side, *n, u1=0.97, root_lift=clearance,
+    gp, _, ip = S.flank_grid(pinion, pair.pinion, "pinion", side, *n, u1=S.PINION_TOP_FRACTION,
+                             root_lift=clearance,
                              depth_for_lift=pair.pinion.h_fm + pair.pinion.h_am, max_lifts=8)
     return gg, gp, {"gear": ig, "pinion": ip}
 
@@ -54,7 +56,8 @@ def test_synthesized_pinion_meets_design_targets(design):
     side = "drive"
     g, p = d[side]["gear"], d[side]["pinion"]
     bounds = {"gear": S.flank_bounds(g, pair.gear),
-              "pinion": S.flank_bounds(p, pair.pinion, u1=0.97, root_lift=pair.pinion.h_fm - pair.gear.h_am)}
+              "pinion": S.flank_bounds(p, pair.pinion, u1=S.PINION_TOP_FRACTION,
+                                       root_lift=pair.pinion.h_fm - pair.gear.h_am)}
     tca = T.TCA(pair, side, p, g, bounds=bounds)
     pitch = 2 * np.pi / pair.pinion.z
     res = tca.run(1.2 * pitch, 14)
@@ -128,6 +131,7 @@ def test_stages_write_consistent_artefacts(tmp_path):
         assert np.allclose(su["pinion_drive_axis"].values, pin.axis)
         assert abs(float(tc["drive_mean_L"])) < 1e-3 and np.isfinite(float(tc["drive_te_amplitude"]))
         assert np.nanmax(np.abs(tc["coast_te_pair"].values)) < 0.01 * ARCSEC  # conjugate coast flank
+        assert float(su["pinion_drive_u_tip"]) == S.PINION_TOP_FRACTION
     bad = json.dumps({"gear_grid": {"nu": 2}})
     assert main(["surfaces", "--params", bad, "--case", str(F3), "--settings", s, "--out", f]) == 2
 
@@ -151,10 +155,10 @@ def truck_ltca():
                         case["design_targets"], iterations=0)["drive"]
     clearance = pair.pinion.h_fm - pair.gear.h_am
     gg, _, _ = S.flank_grid(d["gear"], pair.gear, "gear", "drive", 11, 15)
-    gp, _, _ = S.flank_grid(d["pinion"], pair.pinion, "pinion", "drive", 11, 15, u1=0.97,
+    gp, _, _ = S.flank_grid(d["pinion"], pair.pinion, "pinion", "drive", 11, 15, u1=S.PINION_TOP_FRACTION,
                             root_lift=clearance, depth_for_lift=pair.pinion.h_fm + pair.pinion.h_am,
                             max_lifts=8)
-    pin, gear = T.placements(pair, "drive")
+    pin, gear = T.placements(pair, "drive", phases=T.generator_phases(d["pinion"], d["gear"]))
     geo = PairGeometry(gp, gg, pin, gear)
     n = gp.u.size * gp.v.size
     rigid = [MemberCompliance(np.array([0]), np.zeros((1, n, n)), g.u, g.v) for g in (gp, gg)]
@@ -192,3 +196,68 @@ def test_truck_light_load_contact_at_mean_point_without_edge_contact(truck_ltca)
     centre = (f[..., None] * pts).sum(axis=(0, 1, 2)) / f.sum()
     rb, _ = d["gear"].work_point(np.array(d["gear"].meta["s_P"]), np.array(d["gear"].meta["theta_P"]))
     assert np.linalg.norm(centre - T.projected_coordinates(pair.gear, rb)) < 2e-3
+
+
+def _check_design_targets(pair, side, d, dt, path_target):
+    """Tangency TCA of synthesised flanks (bounded by the blank as the grids) against the case's
+    design targets, each measured from the TCA: the mean contact point, the vertex of a parabola
+    fitted to one pair's TE over +-0.3 pitch and its gear contact point, lies on the flank within
+    1 mm of the requested face/profile position (``machine.mean_point_target``); the multi-pair
+    TE amplitude within 15 %; the path direction at the mean point (+-0.1 pitch chord) within
+    3 deg; the contact ellipse at 6.32 um 25-30 % of the face width."""
+    g, p = d["gear"], d["pinion"]
+    bounds = {"gear": S.flank_bounds(g, pair.gear),
+              "pinion": S.flank_bounds(p, pair.pinion, u1=S.PINION_TOP_FRACTION,
+                                       root_lift=pair.pinion.h_fm - pair.gear.h_am)}
+    tca = T.TCA(pair, side, p, g, bounds=bounds)
+    pitch = 2 * np.pi / pair.pinion.z
+    res = tca.run(1.2 * pitch, 12)
+    ok = np.isfinite(res.te)
+    te = T.te_envelope(res.phi1, res.te, pair.pinion.z, np.linspace(-pitch, pitch, 257))
+    assert np.all(np.isfinite(te))
+    target = dt["te_amplitude"] * ARCSEC
+    assert abs(np.ptp(te) - target) < 0.15 * target
+    near = ok & (np.abs(res.phi1) <= 0.31 * pitch)
+    c2, c1, _ = np.polyfit(res.phi1[near], res.te[near], 2)
+    assert c2 < 0
+    phi_v = -c1 / (2 * c2)
+    X0 = tca.solve(np.array(0.0), tca.mean_guess())
+    rv = tca._result(np.array([phi_v]), tca._continue(0.0, X0, phi_v)[None])
+    assert tca.inside("gear", rv.r_gear_body)[0] and tca.inside("pinion", rv.r_pinion_body)[0]
+    Lh = T.projected_coordinates(pair.gear, rv.r_gear_body[0])
+    mcp = dt["mean_contact_point"]
+    L_t, h_t = M.mean_point_target(pair, mcp["face"], mcp["profile"])
+    assert np.hypot(Lh[0] - L_t, Lh[1] - h_t) < 1e-3
+    face, prof = M.flank_fractions(pair, Lh[0], Lh[1])
+    assert abs(face - mcp["face"]) < 0.02 and abs(prof - mcp["profile"]) < 0.08
+    r3 = tca._result(np.array([-0.1 * pitch, 0.1 * pitch]),
+                     np.stack([tca._continue(0.0, X0, f * pitch) for f in (-0.1, 0.1)]))
+    dv = np.diff(T.projected_coordinates(pair.gear, r3.r_gear_body), axis=0)[0]
+    dv = dv if dv[1] > 0 else -dv
+    assert abs(np.degrees(np.arctan2(dv[1], dv[0])) - path_target) < 3.0
+    a, _b, _, lam = tca.ellipse(res, int(np.argmin(np.abs(res.phi1))))
+    b2 = pair.gear.b_toe + pair.gear.b_heel
+    lo, hi = dt["ellipse_length_fraction"]
+    assert lam[0] > 0 and lo * b2 <= 2 * a <= hi * b2
+
+
+def test_truck_tca_meets_design_targets(truck_ltca):
+    """Drive flanks of the truck case (synthesised in the fixture) meet the case's targets."""
+    case, pair, d, _ = truck_ltca
+    dt = case["design_targets"]
+    _check_design_targets(pair, "drive", d, dt, dt["path_angle"]["drive"])
+
+
+def test_truck_coast_flank_synthesis_meets_design_targets():
+    """The coast flank pair synthesised at the mirrored path direction (150 deg: the coast flank's
+    conjugate contact lines run at about 20 deg on the gear plane, so a 30 deg path could not be
+    localised) meets the same targets; an out-of-range path target is rejected before any work."""
+    case = load_case(TRUCK)
+    pair = M.pair_geometry(design_blank(case))
+    dt = case["design_targets"]
+    d = design_settings(pair, {"pinion": {"method": "synthesis", "synthesize_sides": ["coast"]}}, dt,
+                        iterations=0)["coast"]
+    assert d["report"]["method"] == "synthesis"
+    _check_design_targets(pair, "coast", d, dt, dt["path_angle"]["coast"])
+    with pytest.raises(ConfigError, match="path_angle"):
+        design_settings(pair, {"pinion": {"method": "synthesis"}}, dict(dt, path_angle={"coast": 200.0}))

@@ -62,7 +62,21 @@ gear_body:                # ring gear bolted to the differential case flange (mm
   bolt_count: 12
   bolt_hole_diameter: 14.0       # M16 tapped holes (core diameter)
   bolt_hole_depth: 25.0
+# Both pinion flanks by local synthesis (the coast flank was the exact conjugate before).
+machine_settings:
+  pinion:
+    synthesize_sides: [drive, coast]
 design_targets:
-  mean_contact_point: {face: 0.5, profile: 0.5}   # fractions of face width (toe 0 to heel 1) and depth
+  # Mean contact point on the gear flank (docs/hypoid_geometry.md, Method 3): face = fraction of
+  # the face width from the toe (0) to the heel (1) along the pitch generatrix; profile = fraction
+  # of the working depth at that face position from the lowest line the pinion tip reaches (0) to
+  # the gear tip (1). Mid-face, mid-depth: the usual centred pattern of an unloaded bearing check.
+  mean_contact_point: {face: 0.5, profile: 0.5}
+  # Contact-path angle on the gear projected tooth plane (deg from the pitch generatrix toward the
+  # heel, path oriented toward the tip). Drive 30 deg: the usual toe-to-heel bias of a face-milled
+  # hypoid. Coast 150 deg, the mirror image: the coast (concave gear) flank's conjugate contact
+  # lines run at 20 deg on this plane (drive: 151 deg), so a 30 deg coast path would lie almost
+  # along them and cannot be localised; 150 deg crosses them at 50 deg as the drive path does (59).
+  path_angle: {drive: 30.0, coast: 150.0}
   ellipse_length_fraction: [0.25, 0.30]           # contact ellipse length over face width
   te_amplitude: 8.0                               # unloaded transmission error amplitude (arcsec)

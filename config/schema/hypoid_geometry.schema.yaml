@@ -28,6 +28,15 @@ properties:
     description: >
       corrections of the local TE-level target by the multi-pair TCA amplitude after the local
       synthesis of the pinion (0 = local synthesis only) (1)
+  pinion_top_fraction:
+    type: number
+    minimum: 0.8
+    maximum: 1.0
+    default: 0.97
+    description: >
+      top row of the pinion flank grid (its top-land edge as modelled), fraction of the depth
+      from the lower flank boundary to the face cone; stored as pinion_{side}_u_tip in the
+      surfaces artefact (1)
   root_margin:
     type: number
     minimum: 0

@@ -95,6 +95,7 @@ $defs:
       ratio_of_roll: {type: number, minimum: -100, maximum: 100, description: "ratio of roll R_a = d phi_work / d q_cradle (1)"}
       roll_C: {type: number, minimum: -10, maximum: 10, default: 0.0, description: "modified roll, 2nd-order coefficient C (1/rad)"}
       roll_D: {type: number, minimum: -100, maximum: 100, default: 0.0, description: "modified roll, 3rd-order coefficient D (1/rad2)"}
+      roll_centre: {type: number, minimum: -360, maximum: 360, default: 0.0, description: "cradle angle psi_0 about which the modified roll is expanded (deg)"}
       phase: {type: number, minimum: -360, maximum: 360, default: 0.0, description: "work phase about its axis (deg)"}
       blade_phase: {type: number, minimum: -360, maximum: 360, default: 0.0, description: "origin of the blade rotation parameter (deg), parametrisation only"}
       normal_sign: {type: integer, enum: [-1, 1], default: 1, description: "+1 the blade cuts the flank; -1 virtual generator of a mating flank (1)"}

@@ -8,8 +8,8 @@ HYPOID_GEOMETRY_FIGURES = [
 ]
 _HYPOID_GEOMETRY_CODE = ["geometry/hypoid/__init__.py", "geometry/hypoid/blank.py",
                          "geometry/hypoid/machine.py", "geometry/hypoid/generation.py",
-                         "geometry/hypoid/synthesis.py", "geometry/hypoid/tca.py", "geometry/grid.py",
-                         "stages/machine_settings.py"]
+                         "geometry/hypoid/synthesis.py", "geometry/hypoid/tca.py",
+                         "geometry/hypoid/surfaces.py", "geometry/grid.py", "stages/machine_settings.py"]
 
 
 rule machine_settings:
@@ -34,8 +34,7 @@ rule surfaces:
         case=config["hypoid"]["case"],
         settings=rules.machine_settings.output[0],
         schema=schema("hypoid_geometry"),
-        code=src(*_HYPOID_GEOMETRY_CODE, "geometry/hypoid/surfaces.py", "contact/separation.py",
-                 "stages/surfaces.py"),
+        code=src(*_HYPOID_GEOMETRY_CODE, "contact/separation.py", "stages/surfaces.py"),
     output:
         f"{R}/hypoid/surfaces.nc",
     params:
@@ -55,8 +54,7 @@ rule tca:
         settings=rules.machine_settings.output[0],
         surfaces=rules.surfaces.output[0],
         schema=schema("hypoid_geometry"),
-        code=src(*_HYPOID_GEOMETRY_CODE, "geometry/hypoid/surfaces.py", "contact/separation.py",
-                 "stages/tca.py"),
+        code=src(*_HYPOID_GEOMETRY_CODE, "contact/separation.py", "stages/tca.py"),
     output:
         f"{R}/hypoid/tca.nc",
     params:

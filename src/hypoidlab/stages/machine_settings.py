@@ -39,11 +39,13 @@ def run(args):
     params = stage_params(args, "hypoid_geometry")
     case, _, pair, settings = load_pair(args.case)
     design = design_settings(pair, settings, case.get("design_targets"),
-                             iterations=params["synthesis_iterations"])
+                             iterations=params["synthesis_iterations"],
+                             pinion_top=params["pinion_top_fraction"])
     ds = settings_dataset(pair, design)
     keys = ("d_radius", "a_p", "roll_C", "roll_D", "path_angle", "ellipse_length", "te_amplitude", "te2",
             "target_path_angle", "target_ellipse_length", "target_te_amplitude", "envelope_amplitude",
-            "local_te_target", "mean_L", "mean_h", "mean_face_fraction", "mean_profile_fraction")
+            "local_te_target", "mean_L", "mean_h", "mean_face_fraction", "mean_profile_fraction", "mean_psi",
+            "mean_phi1", "mean_phi2")
     units = {"d_radius": ("m", "pinion cutter radius mismatch at the mean point"),
              "a_p": ("m-1", "pinion parabolic blade-profile coefficient"),
              "roll_C": ("1", "pinion modified roll, 2nd-order coefficient"),
@@ -61,7 +63,10 @@ def run(args):
              "mean_h": ("m", "mean contact point M on the gear projected plane, h from P toward the tip"),
              "mean_face_fraction": ("1", "face position of M, toe 0 to heel 1"),
              "mean_profile_fraction": ("1", "depth position of M in the working depth, 0 pinion-tip line to "
-                                            "1 gear tip")}
+                                            "1 gear tip"),
+             "mean_psi": ("rad", "cradle angle of the virtual generator at which the conjugate touches M"),
+             "mean_phi1": ("rad", "pinion running angle of the mean contact (placement phase)"),
+             "mean_phi2": ("rad", "gear running angle of the mean contact (placement phase)")}
     for k in keys:
         vals = np.array([float(design[s]["report"].get(k, np.nan)) for s in ("drive", "coast")])
         ds[f"synthesis_{k}"] = (("side",), vals, {"units": units[k][0], "long_name": units[k][1]})

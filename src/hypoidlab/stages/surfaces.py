@@ -38,7 +38,8 @@ def build_surfaces(pair, gens, params):
         grid, _, info = flank_grid(g, pair.gear, "gear", side, gg["nu"], gg["nv"], u0=u0)
         out[("gear", side)] = (grid, info)
         p = gens[(side, "pinion")]
-        grid, _, info = flank_grid(p, pair.pinion, "pinion", side, pg["nu"], pg["nv"], u0=u0, u1=0.97,
+        grid, _, info = flank_grid(p, pair.pinion, "pinion", side, pg["nu"], pg["nv"], u0=u0,
+                                   u1=params["pinion_top_fraction"],
                                    root_lift=clearance, depth_for_lift=depth, max_lifts=8)
         out[("pinion", side)] = (grid, info)
         wk = info["width_factor"]
@@ -57,7 +58,7 @@ def build_surfaces(pair, gens, params):
 
 def run(args):
     from ..geometry.hypoid.machine import SIDES, generators_from_dataset
-    from ..geometry.hypoid.tca import placements
+    from ..geometry.hypoid.tca import generator_phases, placements
     from .machine_settings import load_pair
 
     params = stage_params(args, "hypoid_geometry")
@@ -73,13 +74,18 @@ def run(args):
                                                  "long_name": f"flank boundary {k} along the profile line"})
         ds[pre + "root_lift"] = ((), info["root_lift"], {"units": "m",
                                                         "long_name": "lower boundary above the root cone"})
+        if member == "pinion":
+            ds[pre + "u_tip"] = ((), float(params["pinion_top_fraction"]),
+                                 {"units": "1", "long_name": "u of the pinion top-land edge (tip of the "
+                                  "modelled flank): the grid's top row is the real tip when u[-1] >= u_tip"})
         ds[pre + "v"].attrs.update(units="m",
                                    long_name="face position L from the calculation point (toe to heel)")
         ds[pre + "u"].attrs["long_name"] = "fraction of the depth from the lower boundary to the face cone"
         parts.append(ds)
     out = xr.merge(parts)
     for side in SIDES:
-        pin, gear = placements(pair, side)
+        pin, gear = placements(pair, side, phases=generator_phases(gens[(side, "pinion")],
+                                                                   gens[(side, "gear")]))
         for name, pl in (("pinion", pin), ("gear", gear)):
             pre = f"{name}_{side}_"
             out[pre + "axis"] = (("xyz",), pl.axis,

@@ -77,6 +77,11 @@ def run(args):
                                      "change of the parabolic TE amplitude"),
             s + "mean_L": _v((), sens["base"]["L"], "m", "mean contact point on the gear plane, L"),
             s + "mean_h": _v((), sens["base"]["h"], "m", "mean contact point on the gear plane, h"),
+            s + "mean_face_fraction": _v((), out["mean_fractions"][0], "1",
+                                         "face position of the TE-parabola vertex, toe 0 to heel 1"),
+            s + "mean_profile_fraction": _v((), out["mean_fractions"][1], "1",
+                                            "depth position of the TE-parabola vertex, 0 lowest point of "
+                                            "the pinion tip to 1 gear tip"),
             s + "path_angle": _v((), out["path_angle_mean"], "rad", "path angle at the mean point"),
             s + "path_angle_fit": _v((), out["path_angle_fit"], "rad", "path angle, line fit"),
             s + "te_amplitude": _v((), np.nanmax(out["te"]) - np.nanmin(out["te"]), "rad",

@@ -18,8 +18,10 @@ manufactured by Gleason face milling / face hobbing", ASME J. Mech. Des. 128 (20
 * **Generator** (machine frame S_m). The cradle turns by ψ about z_m (right hand); the cutter is
   fixed on the cradle with pose ``T_cradle_cutter`` (4x4, at ψ = 0). The work turns about its
   body z axis (through ``work_origin``, direction ``work_R[:, 2]``) by the roll
-  φ_w(ψ) = R_a (ψ − C ψ² − D ψ³) (modified roll: Litvin & Fuentes §21; Litvin et al., NASA
-  CR-4342, 1991). ``work_R`` holds the work body axes in S_m at φ_w = 0.
+  φ_w(ψ) = R_a (ψ − C (ψ − ψ_0)² − D (ψ − ψ_0)³) (modified roll about the cradle angle ψ_0 of
+  the mean point, where the roll keeps its nominal value and rate: Litvin & Fuentes §21; Litvin
+  et al., NASA CR-4342, 1991; ψ_0 = 0 unless the mean point lies off the cradle-0 contact line).
+  ``work_R`` holds the work body axes in S_m at φ_w = 0.
 * **Equation of meshing** (Litvin & Fuentes §6.1): the generated surface is the envelope of the
   cutter surface family; a cutter point (s, θ) is on it at cradle angle ψ iff
 
@@ -161,6 +163,7 @@ class Generator:
     roll_C: float = 0.0
     roll_D: float = 0.0
     normal_sign: int = 1
+    roll_centre: float = 0.0  # ψ_0 of the modified roll (rad of cradle)
     meta: dict = field(default_factory=dict, compare=False)
 
     @property
@@ -168,12 +171,13 @@ class Generator:
         return self.ratio is not None
 
     def roll(self, psi):
-        """φ_w(ψ) and dφ_w/dψ of the modified roll."""
+        """φ_w(ψ) and dφ_w/dψ of the modified roll about ψ_0 = ``roll_centre``."""
         psi = np.asarray(psi, dtype=float)
         if self.ratio is None:
             return np.zeros_like(psi), np.zeros_like(psi)
-        phi = self.ratio * (psi - self.roll_C * psi**2 - self.roll_D * psi**3)
-        dphi = self.ratio * (1.0 - 2.0 * self.roll_C * psi - 3.0 * self.roll_D * psi**2)
+        d = psi - self.roll_centre
+        phi = self.ratio * (psi - self.roll_C * d**2 - self.roll_D * d**3)
+        dphi = self.ratio * (1.0 - 2.0 * self.roll_C * d - 3.0 * self.roll_D * d**2)
         return phi, dphi
 
     def with_blade(self, **kw) -> Generator:
@@ -217,7 +221,9 @@ def newton(fun, x0: np.ndarray, *, tol: np.ndarray | float, steps: np.ndarray, m
            max_step: np.ndarray | None = None, what: str = "Newton solve"):
     """Vectorised Newton: solve fun(x) = 0 for x of shape (..., n), residual of shape (..., n).
 
-    Jacobian by forward differences with per-unknown steps ``steps`` (n,). Converged when
+    Jacobian by forward differences with per-unknown steps ``steps`` (n,), its n columns
+    evaluated in one call of ``fun`` on a stacked (n, ..., n) array (``fun`` must broadcast over
+    leading axes). Converged when
     |residual_i| ≤ tol_i for every component. Raises :class:`GenerationError` naming ``what``.
     """
     x = np.array(x0, dtype=float)
@@ -227,11 +233,12 @@ def newton(fun, x0: np.ndarray, *, tol: np.ndarray | float, steps: np.ndarray, m
     for _ in range(max_iter):
         if np.all(np.abs(F) <= tol):
             return x
-        J = np.empty((*x.shape, n))
+        # all n forward-difference columns in one vectorised evaluation (leading axis = column)
+        xp = np.broadcast_to(x, (n, *x.shape)).copy()
         for j in range(n):
-            xp = x.copy()
-            xp[..., j] += steps[j]
-            J[..., :, j] = (fun(xp) - F) / steps[j]
+            xp[j, ..., j] += steps[j]
+        Fp = fun(xp)
+        J = np.moveaxis((Fp - F) / steps.reshape((n,) + (1,) * F.ndim), 0, -1)
         try:
             dx = np.linalg.solve(J, -F[..., None])[..., 0]
         except np.linalg.LinAlgError as exc:

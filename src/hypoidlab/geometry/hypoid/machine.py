@@ -339,55 +339,120 @@ def conjugate_pinion_generator(pair: PairGeometry, gear_gen: Generator, side: st
                      meta=meta)
 
 
-def mean_contact_point(pair: PairGeometry, gear_gen: Generator, conj_gen: Generator,
-                       profile: float = 0.5) -> dict:
-    """Mean contact point M of a localized-contact design, at a fraction ``profile`` of the mean
-    working depth of the gear flank (0: lowest point the pinion tip reaches, 1: gear tip).
+def flank_band(pair: PairGeometry, L) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper end (h_lo, h_hi, m) of the gear's working-depth band at face position L
+    (gear projected tooth plane, docs/hypoid_geometry.md): h_hi on the gear face cone, h_lo the
+    lowest line the pinion tip reaches, the gear root cone raised by the clearance
+    c = h_fm2 − h_am1. At L = 0: h_hi = h_am2, h_lo = −h_am1 (the working depth h_am1 + h_am2)."""
+    gb = pair.gear
+    L = np.asarray(L, dtype=float)
+    g = np.array([np.cos(gb.delta), np.sin(gb.delta)])
+    nu = np.array([-np.sin(gb.delta), np.cos(gb.delta)])
+    Q = np.array([gb.z_m, gb.r_m]) + L[..., None] * g
 
-    M is the gear-flank point (s_M, θ_M) of the formate cutter surface that lies on the
-    instantaneous line of contact of the exact conjugate pair at the assembly position
-    (cradle angle ψ = 0, φ1 = φ2 = 0, the line through the calculation point P), i.e.
+    def hit(apex_z, angle):
+        # h with Q + h nu on the cone line (apex_z, 0) + t (cos angle, sin angle)
+        d = np.array([np.cos(angle), np.sin(angle)])
+        w = np.array([apex_z, 0.0]) - Q
+        det = nu[0] * (-d[1]) - nu[1] * (-d[0])
+        return (w[..., 0] * (-d[1]) - w[..., 1] * (-d[0])) / det
 
-        f(s_M, θ_M, 0) = n · v = 0   (equation of meshing of ``conj_gen``),
-        h(s_M, θ_M) = h_am2 − (1 − profile) h_wm,   h_wm = h_am1 + h_am2,
+    clearance = gb.h_fm - pair.pinion.h_am
+    return hit(gb.z_root_apex, gb.delta_f) + clearance, hit(gb.z_face_apex, gb.delta_a)
 
-    h the gear projected-plane coordinate normal to the pitch generatrix (toward the tip). Litvin
-    & Fuentes 2004 §9.5 / §21.6 choose M inside the flank so that the localized contact path
-    stays on the active flank over the whole meshing cycle; with the small gear addendum of a
-    hypoid (c_ham < 0.5) the pitch-cone point P lies near the gear tip, so the path from P would
-    reach the gear tip within half a pitch. Keeping M on the ψ = 0 contact line keeps the local
-    synthesis at φ1 = 0 (no phase shift of the members); the face position of M then follows
-    from the contact line (it is reported, not imposed). Returns {"s_P", "theta_P", "zeta_P",
-    "L", "h"} (m, rad), the keys of the generator ``meta`` used as the mean point."""
-    from scipy.optimize import brentq
 
-    from .tca import projected_coordinates
-
+def mean_point_target(pair: PairGeometry, face: float, profile: float) -> tuple[float, float]:
+    """(L, h) of the mean contact point requested by the fractions of the gear flank (m):
+    ``face`` from the toe (0) to the heel (1) of the gear face width along the pitch generatrix,
+    L = −b_toe + face (b_toe + b_heel) (toe and heel are the profile lines through the ends of
+    the face width, normal to the pitch generatrix, as the flank grids); ``profile`` from the
+    lowest line the pinion tip reaches (0) to the gear tip (1) at that L (:func:`flank_band`)."""
+    if not 0.0 < face < 1.0:
+        raise ConfigError(f"design_targets.mean_contact_point.face = {face} outside (0, 1)")
     if not 0.0 < profile < 1.0:
         raise ConfigError(f"design_targets.mean_contact_point.profile = {profile} outside (0, 1)")
-    gb, pb = pair.gear, pair.pinion
-    h_target = gb.h_am - (1.0 - profile) * (gb.h_am + pb.h_am)
+    gb = pair.gear
+    L = -gb.b_toe + face * (gb.b_toe + gb.b_heel)
+    lo, hi = flank_band(pair, L)
+    return float(L), float(lo + profile * (hi - lo))
 
-    def theta_on_line(s):
-        f = lambda th: float(conj_gen.meshing(np.array(s), np.array(th), np.array(0.0))[0])  # noqa: E731
-        return brentq(f, -0.6, 0.6, xtol=1e-14)
 
-    def lh(s):
-        rb, _ = gear_gen.work_point(np.array(s), np.array(theta_on_line(s)))
-        return projected_coordinates(gb, rb)
+def flank_fractions(pair: PairGeometry, L, h):
+    """Inverse of :func:`mean_point_target`: (face, profile) fractions of gear-plane points."""
+    gb = pair.gear
+    L, h = np.asarray(L, dtype=float), np.asarray(h, dtype=float)
+    lo, hi = flank_band(pair, L)
+    return (L + gb.b_toe) / (gb.b_toe + gb.b_heel), (h - lo) / (hi - lo)
 
-    # bracket on the blade: from its straight-line start (gear root) to beyond the gear tip
-    s_lo = 0.0
-    s_hi = gear_gen.meta["s_P"] + 1.5 * gb.h_am / np.cos(gear_gen.blade.alpha)
+
+def mean_contact_point(pair: PairGeometry, gear_gen: Generator, conj_gen: Generator,
+                       profile: float = 0.5, face: float | None = None) -> dict:
+    """Mean contact point M of a localized-contact design at the fractions ``face`` (toe 0 to
+    heel 1) and ``profile`` (0: lowest point the pinion tip reaches, 1: gear tip) of the gear
+    flank (:func:`mean_point_target`), and the phase of the members when the exact conjugate
+    pair is in contact there.
+
+    M is the gear-flank point (s_M, θ_M) of the formate cutter surface at the target (L, h) on
+    the gear's projected tooth plane (Newton on the two position equations). Litvin & Fuentes
+    2004 §9.5 / §21.6 choose M inside the flank so that the localized contact path stays on the
+    active flank over the whole meshing cycle; with the small gear addendum of a hypoid
+    (c_ham < 0.5) the pitch-cone point P lies near the gear tip. The conjugate pair touches M
+    at the cradle angle ψ_M of the virtual generator (= gear rotation about its body axis) that
+    solves the equation of meshing f(s_M, θ_M, ψ_M) = 0; the members' running angles there are
+    φ2_M = s2 ψ_M and φ1_M = s1 R_a ψ_M (s_i = ±1: running sense along the body axis), which the
+    placements add so that φ1 = φ2 = 0 is the mean contact. ``face=None``: M on the conjugate
+    contact line of the assembly position (ψ_M = 0) at the given depth only (the older rule).
+    Returns {"s_P", "theta_P", "zeta_P", "psi_P", "phi1", "phi2", "L", "h"} (m, rad)."""
+    from scipy.optimize import brentq
+
+    from .generation import newton
+    from .tca import projected_coordinates
+
+    gb = pair.gear
+    L_t, h_t = mean_point_target(pair, 0.5 if face is None else face, profile)
+    if face is None:
+        L_t = None
+
+    def fun(x):
+        rb, _ = gear_gen.work_point(x[..., 0], x[..., 1])
+        Lh = projected_coordinates(gb, rb)
+        if L_t is None:
+            f, vn = conj_gen.meshing(x[..., 0], x[..., 1], 0.0 * x[..., 0])
+            first = f / vn * gb.r_m
+        else:
+            first = Lh[..., 0] - L_t
+        return np.stack([first, Lh[..., 1] - h_t], axis=-1)
+
+    x0 = np.array([gear_gen.meta["s_P"] - (gb.h_am - h_t) / np.cos(gear_gen.blade.alpha),
+                   gear_gen.meta.get("theta_P", 0.0)])
     try:
-        s_M = brentq(lambda s: lh(s)[1] - h_target, s_lo, s_hi, xtol=1e-12)
-    except ValueError as exc:
-        raise ConfigError(f"design_targets.mean_contact_point.profile = {profile}: no point of the "
-                          "assembly contact line at that depth on the gear flank") from exc
-    th_M = theta_on_line(s_M)
-    L, h = lh(s_M)
+        x = newton(fun, x0, tol=1e-12, steps=np.array([1e-7, 1e-9]), max_step=np.array([2e-3, 0.02]),
+                   what="mean contact point")
+    except GenerationError as exc:
+        raise ConfigError(f"design_targets.mean_contact_point = (face {face}, profile {profile}): no "
+                          "point of the gear flank there") from exc
+    s_M, th_M = float(x[0]), float(x[1])
+    if s_M < 0.0:
+        raise ConfigError(f"design_targets.mean_contact_point.profile = {profile}: the point lies on "
+                          "the gear fillet (below the straight blade)")
+    if L_t is None:
+        psi_M = 0.0
+    else:
+        f = lambda p: float(conj_gen.meshing(np.array(s_M), np.array(th_M), np.array(p))[0])  # noqa: E731
+        try:
+            psi_M = brentq(f, -0.3, 0.3, xtol=1e-15)
+        except ValueError as exc:
+            raise ConfigError(f"design_targets.mean_contact_point = (face {face}, profile {profile}): "
+                              "the conjugate pair never touches there") from exc
+    side = conj_gen.meta.get("side", "drive")
+    a1, a2 = running_senses(pair, side)
+    s1 = float(np.sign(a1 @ body_pose(pair, "pinion", side)[:3, 2]))
+    s2 = float(np.sign(a2 @ body_pose(pair, "gear", side)[:3, 2]))
+    rb, _ = gear_gen.work_point(np.array(s_M), np.array(th_M))
+    L, h = projected_coordinates(gb, rb)
     zeta = float(gear_gen.blade.profile(np.array(s_M))[1])
-    return {"s_P": float(s_M), "theta_P": float(th_M), "zeta_P": zeta, "L": float(L), "h": float(h)}
+    return {"s_P": s_M, "theta_P": th_M, "zeta_P": zeta, "psi_P": float(psi_M),
+            "phi1": s1 * conj_gen.ratio * psi_M, "phi2": s2 * psi_M, "L": float(L), "h": float(h)}
 
 
 def mismatch_cutter(gen: Generator, d_radius: float, a_p: float = 0.0) -> Generator:
@@ -446,6 +511,7 @@ class MachineSummary:
     profile_parabola: float
     profile_vertex: float
     blade_phase: float = 0.0  # parametrisation only: angle of the blade-angle origin
+    roll_centre: float = 0.0  # ψ_0: cradle angle about which the modified roll is expanded
 
     def as_dict(self) -> dict:
         return {k: (None if v is None else float(v)) for k, v in asdict(self).items()}
@@ -501,7 +567,8 @@ def summary_from_generator(gen: Generator) -> MachineSummary:
         blank_offset=W0[1], sliding_base=-W0[2], machine_centre_to_back=-t0,
         ratio_of_roll=gen.ratio, roll_C=gen.roll_C, roll_D=gen.roll_D, phase=phase,
         normal_sign=gen.normal_sign, sigma=bl.sigma, point_radius=bl.r_t, blade_angle=bl.alpha,
-        edge_radius=bl.r_e, profile_parabola=bl.a_p, profile_vertex=bl.s0, blade_phase=blade_phase)
+        edge_radius=bl.r_e, profile_parabola=bl.a_p, profile_vertex=bl.s0, blade_phase=blade_phase,
+        roll_centre=gen.roll_centre)
 
 
 def generator_from_summary(s: MachineSummary) -> Generator:
@@ -526,7 +593,7 @@ def generator_from_summary(s: MachineSummary) -> Generator:
                   a_p=s.profile_parabola, s0=s.profile_vertex)
     return Generator(blade=blade, T_cradle_cutter=T, work_origin=ow, work_R=Rw,
                      ratio=s.ratio_of_roll, roll_C=s.roll_C, roll_D=s.roll_D,
-                     normal_sign=s.normal_sign)
+                     normal_sign=s.normal_sign, roll_centre=s.roll_centre)
 
 
 SUMMARY_UNITS = {
@@ -545,6 +612,7 @@ SUMMARY_UNITS = {
     "profile_parabola": ("m-1", "parabolic blade profile coefficient"),
     "profile_vertex": ("m", "blade parameter of the parabola vertex"),
     "blade_phase": ("rad", "origin of the blade rotation parameter (parametrisation only)"),
+    "roll_centre": ("rad", "cradle angle psi_0 about which the modified roll is expanded"),
 }
 
 
@@ -556,6 +624,8 @@ def settings_dataset(pair: PairGeometry, design: dict):
     data = {k: np.full((len(SIDES), len(gens)), np.nan) for k in SUMMARY_UNITS}
     s_mean = np.zeros((len(SIDES), len(gens)))
     th_mean = np.zeros((len(SIDES), len(gens)))
+    psi_mean = np.zeros((len(SIDES), len(gens)))
+    phi_mean = np.zeros((len(SIDES), len(gens)))
     for i, side in enumerate(SIDES):
         for j, name in enumerate(gens):
             g = design[side][name]
@@ -564,6 +634,8 @@ def settings_dataset(pair: PairGeometry, design: dict):
                 data[k][i, j] = np.nan if v is None else v
             s_mean[i, j] = g.meta.get("s_P", 0.0)
             th_mean[i, j] = g.meta.get("theta_P", 0.0)
+            psi_mean[i, j] = g.meta.get("psi_P", 0.0)
+            phi_mean[i, j] = g.meta.get("phi_mean", 0.0)
     ds = xr.Dataset(
         {k: (("side", "generator"), v, {"units": SUMMARY_UNITS[k][0], "long_name": SUMMARY_UNITS[k][1]})
          for k, v in data.items()},
@@ -577,6 +649,11 @@ def settings_dataset(pair: PairGeometry, design: dict):
                     {"units": "m", "long_name": "blade parameter of the mean point"})
     ds["theta_mean"] = (("side", "generator"), th_mean,
                         {"units": "rad", "long_name": "blade rotation of the mean point"})
+    ds["psi_mean"] = (("side", "generator"), psi_mean,
+                      {"units": "rad", "long_name": "cradle angle of the mean point (generated members)"})
+    ds["phi_mean"] = (("side", "generator"), phi_mean,
+                      {"units": "rad", "long_name": "running angle of the member at the mean contact "
+                       "(rotation of the placements: phi = 0 is the mean contact)"})
     ds["mean_point"] = (("xyz",), pair.P, {"units": "m", "long_name": "calculation point P, pair frame"})
     ds["pitch_normal"] = (("xyz",), pair.n_pitch,
                           {"units": "1", "long_name": "pitch-plane normal at P (out of the gear)"})
@@ -593,14 +670,16 @@ def generators_from_dataset(ds) -> dict:
     out = {}
     for side in ds["side"].values:
         for name in ds["generator"].values:
-            row = {k: float(ds[k].sel(side=side, generator=name)) for k in SUMMARY_UNITS}
+            row = {k: float(ds[k].sel(side=side, generator=name)) for k in SUMMARY_UNITS if k in ds}
             ra = row["ratio_of_roll"]
             row["ratio_of_roll"] = None if not np.isfinite(ra) else ra
             for k in ("normal_sign", "sigma"):
                 row[k] = round(row[k])
             g = generator_from_summary(MachineSummary(**row))
+            opt = {k: float(ds[v].sel(side=side, generator=name))
+                   for k, v in (("psi_P", "psi_mean"), ("phi_mean", "phi_mean")) if v in ds}
             g = replace(g, meta={"s_P": float(ds["s_mean"].sel(side=side, generator=name)),
-                                 "theta_P": float(ds["theta_mean"].sel(side=side, generator=name)),
+                                 "theta_P": float(ds["theta_mean"].sel(side=side, generator=name)), **opt,
                                  "side": str(side), "member": "gear" if name == "gear" else "pinion"})
             out[(str(side), str(name))] = g
     return out

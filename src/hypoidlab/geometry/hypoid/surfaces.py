@@ -24,6 +24,11 @@ from ..grid import FlankGrid, principal_curvatures, tributary_area
 from .generation import GenerationError, Generator, newton, surface_point_at
 from .machine import MemberBlank
 
+#: default top row of the pinion flank grid (config ``hypoid.geometry.pinion_top_fraction``): the
+#: modelled top-land edge of the pinion, a fraction of the depth from the lower boundary to the
+#: face cone (stored per flank as ``pinion_{side}_u_tip`` in the surfaces artefact)
+PINION_TOP_FRACTION = 0.97
+
 
 def _cone_hit(Q, nu, apex_z, angle):
     """h with Q + h ν on the cone line (apex_z, 0) + t (cos angle, sin angle) (axial plane)."""
@@ -163,7 +168,7 @@ def flank_grid(gen: Generator, mb: MemberBlank, member: str, side: str, nu: int,
         z, R, u, v, hlo, hfa = projected_nodes(mb, nu, nv, u0=u0, u1=u1 - 0.01 * attempt,
                                            width=(wk * toe, wk * heel),
                                            gen=None if gen.generated else gen, root_lift=lift)
-        x_mean = np.array([gen.meta.get("s_P", 0.0), gen.meta.get("theta_P", 0.0), 0.0])
+        x_mean = np.array([gen.meta.get(k, 0.0) for k in ("s_P", "theta_P", "psi_P")])
         try:
             X = solve_grid(gen, z, R, x_mean, mb.z_m, mb.r_m, what=f"{member} {side} flank")
             psi = X[..., 2] if gen.generated else 0.0 * X[..., 0]

@@ -40,6 +40,7 @@ from scipy.optimize import least_squares
 from ...config import ConfigError
 from .generation import GenerationError, Generator
 from .machine import PairGeometry, mismatch_cutter
+from .surfaces import PINION_TOP_FRACTION
 from .tca import ELASTIC_APPROACH, TCA, projected_coordinates
 
 #: weight of the ellipse-length residual: a soft target (the path direction, the TE level and
@@ -60,16 +61,17 @@ class SynthesisTargets:
 
 
 def local_quantities(pair: PairGeometry, side: str, pin_gen: Generator, gear_gen: Generator,
-                     dphi_fraction: float = 0.15) -> dict:
+                     dphi_fraction: float = 0.15, warm: dict | None = None) -> dict:
     """η (rad), 2a (m), TE''(0), TE'''(0), the parabolic amplitude at ±π/z1 (rad) and the
-    cubic-to-quadratic ratio at ±π/z1 (asymmetry), all at the mean point."""
+    cubic-to-quadratic ratio at ±π/z1 (asymmetry), all at the mean point. ``warm``: a dict
+    holding the tangency solutions of the previous (nearby) design as Newton start values; it
+    is updated with the new ones."""
     tca = TCA(pair, side, pin_gen, gear_gen)
     X0 = tca.solve(np.array(0.0), tca.mean_guess())
     dphi = dphi_fraction * 2 * np.pi / pair.pinion.z
-    Xp = tca._continue(0.0, X0, dphi)
-    Xm = tca._continue(0.0, X0, -dphi)
-    Xpp = tca._continue(dphi, Xp, 2 * dphi)
-    Xmm = tca._continue(-dphi, Xm, -2 * dphi)
+    Xp, Xm, Xpp, Xmm = tca.star(X0, dphi, None if warm is None else warm.get("X"))
+    if warm is not None:
+        warm["X"] = np.stack([Xp, Xm, Xpp, Xmm])
     phis = np.array([-2 * dphi, -dphi, 0.0, dphi, 2 * dphi])
     res = tca._result(phis, np.stack([Xmm, Xm, X0, Xp, Xpp]))
     te = res.te
@@ -94,23 +96,28 @@ def synthesize_pinion(pair: PairGeometry, side: str, conj_gen: Generator, gear_g
 
     Unknowns x = (Δr/r_c0, a_p (1/m), C, D); the fourth condition makes the TE parabola
     symmetric (TE'''(0) = 0, as the cubic-to-quadratic ratio at ±π/z1). The default
-    start x0 = (−0.05σ, a_p0, 0.02σ, 0), a_p0 = −0.5 (σ < 0) or 0 (σ > 0), with σ
-    the gear blade (−1 inside blade, convex drive flank; +1 outside blade, concave coast flank):
-    a smaller pinion cutter radius on the convex pinion flank, a larger one on the concave flank.
+    start x0 = (−0.02σ, −0.25, −0.005σ, 0.005), with σ the gear blade (−1 inside blade, convex
+    drive flank; +1 outside blade, concave coast flank): a larger pinion cutter radius on the
+    drive flank, a smaller one on the coast flank, a slightly crowned blade and roll corrections
+    of the order an 8 arcsec parabola of a z1 = 10 pinion needs (the truck case converges from it
+    in 8-9 residual evaluations per flank, from the former start (−0.05σ, −0.5 or 0, 0.02σ, 0)
+    in 14-18).
     ``tol``: largest accepted scaled residual of the hard conditions (path angle per 5°, relative
     amplitude, asymmetry); the ellipse length is a soft target (:data:`ELLIPSE_WEIGHT`)."""
     rc0 = pair.r_c0
     if x0 is None:
         sg = gear_gen.blade.sigma
-        x0 = (-0.05 * sg, -0.5 if sg < 0 else 0.0, 0.02 * sg, 0.0)
+        x0 = (-0.02 * sg, -0.25, -0.005 * sg, 0.005)
 
     def build(x):
         g = mismatch_cutter(conj_gen, x[0] * rc0, a_p=x[1])
         return replace(g, roll_C=x[2], roll_D=x[3])
 
+    warm = {}
+
     def resid(x):
         try:
-            q = local_quantities(pair, side, build(x), gear_gen)
+            q = local_quantities(pair, side, build(x), gear_gen, warm=warm)
         except (GenerationError, np.linalg.LinAlgError):
             return np.array([10.0, 10.0, 10.0, 10.0])
         if not np.isfinite(q["ellipse_length"]):
@@ -141,14 +148,16 @@ def synthesize_pinion(pair: PairGeometry, side: str, conj_gen: Generator, gear_g
 
 
 def envelope_amplitude(pair: PairGeometry, side: str, pin_gen: Generator, gear_gen: Generator,
-                       points_per_pitch: int = 12, range_pitches: float = 1.2) -> float:
-    """Peak-to-peak TE (rad) of the multi-pair TCA envelope over two mesh cycles."""
+                       points_per_pitch: int = 12, range_pitches: float = 1.2,
+                       pinion_top: float = PINION_TOP_FRACTION) -> float:
+    """Peak-to-peak TE (rad) of the multi-pair TCA envelope over two mesh cycles (flanks bounded
+    as the surface grids, the pinion up to ``pinion_top`` of its depth)."""
     from .surfaces import flank_bounds
     from .tca import te_envelope
 
     clearance = pair.pinion.h_fm - pair.gear.h_am
     bounds = {"gear": flank_bounds(gear_gen, pair.gear),
-              "pinion": flank_bounds(pin_gen, pair.pinion, u1=0.97, root_lift=clearance)}
+              "pinion": flank_bounds(pin_gen, pair.pinion, u1=pinion_top, root_lift=clearance)}
     tca = TCA(pair, side, pin_gen, gear_gen, bounds=bounds)
     pitch = 2 * np.pi / pair.pinion.z
     n_half = max(2, round(points_per_pitch * range_pitches))
@@ -162,7 +171,8 @@ def envelope_amplitude(pair: PairGeometry, side: str, pin_gen: Generator, gear_g
 
 
 def synthesize_pinion_global(pair: PairGeometry, side: str, conj_gen: Generator, gear_gen: Generator,
-                             targets: SynthesisTargets, iterations: int = 2):
+                             targets: SynthesisTargets, iterations: int = 2,
+                             pinion_top: float = PINION_TOP_FRACTION):
     """Local synthesis whose TE-level target is corrected so that the amplitude of the full TCA
     envelope (adjacent pairs, transfer points where the parabolas intersect, not at ±π/z1 when
     TE is asymmetric) meets ``targets.te_amplitude``: the local amplitude target is rescaled by
@@ -170,13 +180,13 @@ def synthesize_pinion_global(pair: PairGeometry, side: str, conj_gen: Generator,
     local = targets
     gen, rep = synthesize_pinion(pair, side, conj_gen, gear_gen, local)
     for _ in range(iterations):
-        amp = envelope_amplitude(pair, side, gen, gear_gen)
+        amp = envelope_amplitude(pair, side, gen, gear_gen, pinion_top=pinion_top)
         rep["envelope_amplitude"] = amp
         if abs(amp - targets.te_amplitude) < 0.02 * targets.te_amplitude:
             break
         local = replace(local, te_amplitude=local.te_amplitude * targets.te_amplitude / amp)
         gen, rep = synthesize_pinion(pair, side, conj_gen, gear_gen, local, x0=rep["x"])
-    rep["envelope_amplitude"] = envelope_amplitude(pair, side, gen, gear_gen)
+    rep["envelope_amplitude"] = envelope_amplitude(pair, side, gen, gear_gen, pinion_top=pinion_top)
     rep["local_te_target"] = local.te_amplitude
     return gen, rep
 
@@ -195,6 +205,7 @@ def _explicit_generator(d: dict) -> Generator:
         machine_root_angle=d["machine_root_angle"] * deg, blank_offset=d["blank_offset"] * mm,
         sliding_base=d["sliding_base"] * mm, machine_centre_to_back=d["machine_centre_to_back"] * mm,
         ratio_of_roll=d["ratio_of_roll"], roll_C=d.get("roll_C", 0.0), roll_D=d.get("roll_D", 0.0),
+        roll_centre=d.get("roll_centre", 0.0) * deg,
         phase=d.get("phase", 0.0) * deg, normal_sign=d.get("normal_sign", 1), sigma=d["sigma"],
         point_radius=d["point_radius"] * mm, blade_angle=d["blade_angle"] * deg,
         edge_radius=d.get("edge_radius", 0.0) * mm, profile_parabola=d.get("profile_parabola", 0.0),
@@ -204,18 +215,25 @@ def _explicit_generator(d: dict) -> Generator:
 
 
 def design_settings(pair: PairGeometry, settings: dict, design_targets: dict | None = None,
-                    iterations: int = 3) -> dict:
+                    iterations: int = 3, pinion_top: float = PINION_TOP_FRACTION) -> dict:
     """Generators of both flanks: {side: {"gear", "pinion", "pinion_conjugate": Generator,
     "report": dict}} from the validated ``machine_settings`` mapping (schema hypoid_settings).
 
     Synthesis targets: ``machine_settings.pinion.targets``; the case's ``design_targets``
     (``te_amplitude`` in arcsec, ``ellipse_length_fraction`` a value or a [low, high] range whose
-    middle is used) take precedence where given. ``design_targets.mean_contact_point.profile``
-    (fraction of the working depth) places the mean point M of the synthesised flanks
+    middle is used, ``path_angle`` in deg, one value or a mapping per side) take precedence where
+    given. ``design_targets.mean_contact_point`` {face, profile} (fractions of the gear flank,
+    :func:`machine.mean_point_target`) places the mean point M of the synthesised flanks
     (:func:`machine.mean_contact_point`; without it M is the calculation point P). Sides not
     listed in ``synthesize_sides`` get the exact conjugate pinion flank (line contact, zero
     transmission error). ``iterations``: TE-level corrections of :func:`synthesize_pinion_global`."""
-    from .machine import SIDES, conjugate_pinion_generator, formate_gear_generator, mean_contact_point
+    from .machine import (
+        SIDES,
+        conjugate_pinion_generator,
+        flank_fractions,
+        formate_gear_generator,
+        mean_contact_point,
+    )
 
     out = {}
     pin = settings.get("pinion", {})
@@ -228,6 +246,14 @@ def design_settings(pair: PairGeometry, settings: dict, design_targets: dict | N
     if "ellipse_length_fraction" in dt:
         v = dt["ellipse_length_fraction"]
         t["ellipse_length_fraction"] = float(np.mean(v)) if isinstance(v, list | tuple) else float(v)
+    path = {s: t.get("path_angle", 30.0) for s in SIDES}
+    if "path_angle" in dt:
+        v = dt["path_angle"]
+        path.update({s: v for s in SIDES} if not isinstance(v, dict) else v)
+    for s, v in path.items():
+        if s not in SIDES or not isinstance(v, int | float) or not 5.0 <= v <= 175.0:
+            raise ConfigError(f"design_targets.path_angle: {s} = {v!r}; give a number in [5, 175] deg "
+                              "or a mapping {drive: deg, coast: deg}")
     for side in SIDES:
         gear = formate_gear_generator(pair, side, edge_radius=edge)
         conj = conjugate_pinion_generator(pair, gear, side)
@@ -244,18 +270,21 @@ def design_settings(pair: PairGeometry, settings: dict, design_targets: dict | N
             b2 = pair.gear.b_toe + pair.gear.b_heel
             if "mean_contact_point" in dt:
                 prof = float(dt["mean_contact_point"].get("profile", 0.5))
-                mcp = mean_contact_point(pair, gear, conj, prof)
+                face = float(dt["mean_contact_point"].get("face", 0.5))
+                mcp = mean_contact_point(pair, gear, conj, prof, face)
                 meta = {k: mcp[k] for k in ("s_P", "theta_P", "zeta_P")}
-                gear = replace(gear, meta=dict(gear.meta, **meta))
-                conj = replace(conj, meta=dict(conj.meta, **meta))
-                report.update(mean_L=mcp["L"], mean_h=mcp["h"],
-                              mean_face_fraction=(mcp["L"] + pair.gear.b_toe) / b2,
-                              mean_profile_fraction=(mcp["h"] + pair.pinion.h_am)
-                              / (pair.gear.h_am + pair.pinion.h_am))
-            targets = SynthesisTargets(path_angle=np.radians(t.get("path_angle", 30.0)),
+                gear = replace(gear, meta=dict(gear.meta, **meta, phi_mean=mcp["phi2"]))
+                conj = replace(conj, roll_centre=mcp["psi_P"],
+                               meta=dict(conj.meta, **meta, psi_P=mcp["psi_P"], phi_mean=mcp["phi1"]))
+                ff, pf = flank_fractions(pair, mcp["L"], mcp["h"])
+                report.update(mean_L=mcp["L"], mean_h=mcp["h"], mean_face_fraction=float(ff),
+                              mean_profile_fraction=float(pf), mean_psi=mcp["psi_P"],
+                              mean_phi1=mcp["phi1"], mean_phi2=mcp["phi2"])
+            targets = SynthesisTargets(path_angle=np.radians(path[side]),
                                        ellipse_length=t.get("ellipse_length_fraction", 0.2) * b2,
                                        te_amplitude=t.get("te_amplitude", 8.0) / 206264.806)
-            pg, rep = synthesize_pinion_global(pair, side, conj, gear, targets, iterations=iterations)
+            pg, rep = synthesize_pinion_global(pair, side, conj, gear, targets, iterations=iterations,
+                                               pinion_top=pinion_top)
             report.update({k: v for k, v in rep.items() if k != "x"})
             report.update(target_path_angle=targets.path_angle,
                           target_ellipse_length=targets.ellipse_length,

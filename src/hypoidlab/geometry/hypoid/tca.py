@@ -37,7 +37,7 @@ import numpy as np
 from ...contact.separation import MemberPlacement
 from ...contact.separation import PairGeometry as GapPair
 from .generation import GenerationError, Generator, _rot, newton
-from .machine import PairGeometry, body_pose, running_senses
+from .machine import PairGeometry, body_pose, flank_fractions, running_senses
 
 ELASTIC_APPROACH = 6.32e-6  # m, contact-ellipse convention (Litvin & Fuentes §9.4)
 
@@ -58,16 +58,26 @@ class AssemblyErrors:
     dSigma: float = 0.0
 
 
-def placements(pair: PairGeometry, side: str, errors: AssemblyErrors = AssemblyErrors()):
-    """MemberPlacement of pinion and gear for contact on ``side`` with assembly errors."""
+def placements(pair: PairGeometry, side: str, errors: AssemblyErrors = AssemblyErrors(),
+               phases: tuple[float, float] = (0.0, 0.0)):
+    """MemberPlacement of pinion and gear for contact on ``side`` with assembly errors.
+
+    ``phases`` = (φ1_M, φ2_M): running angles (rad) of the members at the mean contact
+    (:func:`generator_phases`); the mounts are turned by them so that φ1 = φ2 = 0 is the mean
+    contact (zero for a mean point on the assembly contact line through P)."""
     a1, a2 = running_senses(pair, side)
     T1, T2 = body_pose(pair, "pinion", side), body_pose(pair, "gear", side)
     Rs = _rot(np.array([0.0, 0.0, 1.0]), -errors.dSigma)
     o1 = T1[:3, 3] + np.array([errors.dP, 0.0, pair.eps * errors.dE])
-    pin = MemberPlacement(Rs @ a1, o1, Rs @ T1[:3, :3], pair.pinion.z)
+    pin = MemberPlacement(Rs @ a1, o1, _rot(Rs @ a1, phases[0]) @ Rs @ T1[:3, :3], pair.pinion.z)
     o2 = T2[:3, 3] + np.array([0.0, errors.dG, 0.0])
-    gear = MemberPlacement(a2, o2, T2[:3, :3], pair.gear.z)
+    gear = MemberPlacement(a2, o2, _rot(a2, phases[1]) @ T2[:3, :3], pair.gear.z)
     return pin, gear
+
+
+def generator_phases(pin_gen: Generator, gear_gen: Generator) -> tuple[float, float]:
+    """(φ1_M, φ2_M) of the mean contact stored in the generators' ``meta["phi_mean"]`` (rad)."""
+    return (float(pin_gen.meta.get("phi_mean", 0.0)), float(gear_gen.meta.get("phi_mean", 0.0)))
 
 
 def _npar(gen: Generator) -> int:
@@ -107,7 +117,7 @@ class TCA:
                  errors: AssemblyErrors = AssemblyErrors(), bounds: dict | None = None):
         self.pair, self.side = pair, side
         self.g1, self.g2 = pin_gen, gear_gen
-        self.p1, self.p2 = placements(pair, side, errors)
+        self.p1, self.p2 = placements(pair, side, errors, generator_phases(pin_gen, gear_gen))
         self.n1, self.n2 = _npar(pin_gen), _npar(gear_gen)
         n0 = -np.asarray(pair.trace)  # any vector; basis ⟂ the design normal
         from .machine import design_normal
@@ -149,8 +159,10 @@ class TCA:
                       max_step=mstep, max_iter=15, what=f"TCA tangency ({self.side})")
 
     def mean_guess(self) -> np.ndarray:
-        x1 = [self.g1.meta.get("s_P", 0.0), self.g1.meta.get("theta_P", 0.0), 0.0][: self.n1]
-        x2 = [self.g2.meta.get("s_P", 0.0), self.g2.meta.get("theta_P", 0.0), 0.0][: self.n2]
+        x1 = [self.g1.meta.get("s_P", 0.0), self.g1.meta.get("theta_P", 0.0),
+              self.g1.meta.get("psi_P", 0.0)][: self.n1]
+        x2 = [self.g2.meta.get("s_P", 0.0), self.g2.meta.get("theta_P", 0.0),
+              self.g2.meta.get("psi_P", 0.0)][: self.n2]
         return np.array([*x1, *x2, 0.0])
 
     def inside(self, member: str, rb: np.ndarray) -> np.ndarray:
@@ -180,20 +192,53 @@ class TCA:
         X = np.full((phis.size, nx), np.nan)
         X[n_half] = X0
         for order in (range(n_half + 1, phis.size), range(n_half - 1, -1, -1)):
-            prev = n_half
+            prev, prev2 = n_half, None
             for i in order:
+                # linear predictor from the two previous solutions (equal steps), else the last one
+                guess = X[prev] if prev2 is None else 2 * X[prev] - X[prev2]
                 try:
-                    X[i] = self._continue(phis[prev], X[prev], phis[i])
+                    X[i] = self.solve(np.array(phis[i]), guess)
                 except GenerationError:
-                    break
+                    try:
+                        X[i] = self._continue(phis[prev], X[prev], phis[i])
+                    except GenerationError:
+                        break
                 x1, x2, _ = self._split(X[i])
                 _, _, rb1 = _fixed(self.g1, self.p1, x1, np.array(phis[i]))
                 _, _, rb2 = _fixed(self.g2, self.p2, x2, X[i, -1])
                 if not (self.inside("pinion", rb1) and self.inside("gear", rb2)):
                     X[i] = np.nan
                     break
-                prev = i
+                prev, prev2 = i, prev
         return self._result(phis, X)
+
+    def pm(self, X0: np.ndarray, d: float):
+        """Tangency solutions at φ1 = +d and −d from X0 at φ1 = 0, one vectorised Newton solve
+        (step-wise continuation when it does not converge)."""
+        try:
+            Xp, Xm = self.solve(np.array([d, -d]), np.stack([X0, X0]))
+        except GenerationError:
+            Xp, Xm = self._continue(0.0, X0, d), self._continue(0.0, X0, -d)
+        return Xp, Xm
+
+    def star(self, X0: np.ndarray, d: float, guess: np.ndarray | None = None):
+        """Tangency solutions at φ1 = d, −d, 2d, −2d from the solution X0 at φ1 = 0: the pair
+        ±d in one vectorised Newton solve from X0, then ±2d from the quadratic extrapolation
+        through −d, 0, d; falls back to step-wise continuation when a batch does not converge.
+        ``guess`` (4, nx): starting values of all four (e.g. the solutions of a nearby design),
+        solved in one batch first."""
+        if guess is not None:
+            try:
+                return tuple(self.solve(np.array([d, -d, 2 * d, -2 * d]), guess))
+            except GenerationError:
+                pass
+        Xp, Xm = self.pm(X0, d)
+        try:
+            Xpp, Xmm = self.solve(np.array([2 * d, -2 * d]),
+                                  np.stack([3 * Xp - 3 * X0 + Xm, 3 * Xm - 3 * X0 + Xp]))
+        except GenerationError:
+            Xpp, Xmm = self._continue(d, Xp, 2 * d), self._continue(-d, Xm, -2 * d)
+        return Xp, Xm, Xpp, Xmm
 
     def _continue(self, phi_a, Xa, phi_b, depth=0):
         try:
@@ -372,13 +417,16 @@ def mean_contact(tca: TCA, X0: np.ndarray, frac: float = 0.25):
     pair = tca.pair
     d = frac * 2 * np.pi / pair.pinion.z
     Xc = tca.solve(np.array(0.0), X0)
-    Xp = tca._continue(0.0, Xc, d)
-    Xm = tca._continue(0.0, Xc, -d)
+    Xp, Xm = tca.pm(Xc, d)
     r = tca._result(np.array([-d, 0.0, d]), np.stack([Xm, Xc, Xp]))
     a = (r.te[0] + r.te[2] - 2 * r.te[1]) / (2 * d * d)
     b = (r.te[2] - r.te[0]) / (2 * d)
-    phi_star = float(np.clip(-b / (2 * a), -d, d)) if a < 0 else 0.0
-    Xs = tca._continue(0.0, Xc, phi_star)
+    # no vertex for a flat TE (exact conjugate: a is round-off): the mean contact stays at φ1 = 0
+    phi_star = float(np.clip(-b / (2 * a), -d, d)) if a < -1e-9 else 0.0
+    # start from the parabola through the three solutions at the vertex
+    w = phi_star / d
+    Xs = tca._continue(0.0, Xc, phi_star) if abs(w) > 0.5 else \
+        tca.solve(np.array(phi_star), Xc + 0.5 * w * (Xp - Xm) + 0.5 * w * w * (Xp + Xm - 2 * Xc))
     rs = tca._result(np.array([phi_star]), Xs[None])
     Lh = projected_coordinates(pair.gear, rs.r_gear_body[0])
     return {"phi": phi_star, "L": float(Lh[0]), "h": float(Lh[1]),
@@ -460,9 +508,11 @@ def analyse_side(pair: PairGeometry, side: str, pin_gen: Generator, gear_gen: Ge
             "axis": axis, "gear_Lh": Lh, "pinion_Lh": projected_coordinates(pair.pinion, res.r_pinion_body),
             "gf_phi1": res.phi1[gf_idx], "gf_dphi2": gf_dphi2, "gf_dpoint": gf_dpoint, "sens": sens,
             "path_angle_mean": float(np.arctan2(dvec[1], dvec[0])),
+            "mean_fractions": tuple(float(f) for f in
+                                    flank_fractions(pair, sens["base"]["L"], sens["base"]["h"])),
             "path_angle_fit": path_angle(pair.gear, res.r_gear_body[ok]) if ok.sum() > 2 else np.nan}
 
 
 __all__ = ["ELASTIC_APPROACH", "ERROR_KINDS", "TCA", "AssemblyErrors", "TCAResult", "analyse_side",
-           "gap_field_contact", "mean_contact", "path_angle", "placements", "projected_coordinates",
-           "replace", "te_envelope", "vh_sensitivity", "with_errors"]
+           "gap_field_contact", "generator_phases", "mean_contact", "path_angle", "placements",
+           "projected_coordinates", "replace", "te_envelope", "vh_sensitivity", "with_errors"]
