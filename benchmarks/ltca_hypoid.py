@@ -1,16 +1,26 @@
-"""Benchmark of the hypoid LTCA chain: FE compliance per member and one LTCA load case.
+"""Benchmark of the hypoid LTCA chain: FE compliance per member and the LTCA of one and of all loads.
 
     python benchmarks/ltca_hypoid.py --surfaces results/hypoid/surfaces.nc \
         --blank results/hypoid/blank.nc --case config/cases/hypoid_truck.yaml \
-        [--fe config/config.yaml] [--ltca config/config.yaml] [--torque 4000]
+        [--fe config/config.yaml] [--ltca config/config.yaml] [--torque 4000] [--skip-fe] [--no-peer]
 
-Measures, in one process on one core (set OMP/OPENBLAS threads to 1 before running for a strict
-single-core figure): the compliance build time of each member (mesh, assembly, factorisation,
-solves, read-out; ``hypoidlab.contact.hypoid_mesh.hypoid_compliance``), the wall time of one load
-case of the hypoid LTCA over ``n_roll`` positions (rigid TCA, cell selection, compliance
-assembly, load distribution; ``hypoidlab.contact.hypoid_ltca.run_hypoid_ltca``), the problem
-sizes and the peak resident memory. Targets: compliance <= 2 min per member, one load case
-<= 10 s. The last line of the output is one JSON object.
+Measures, in one process on one core (BLAS threads set to 1 before numpy loads): the compliance
+build time of each member (``hypoid-compliance`` stage in a subprocess), then the hypoid LTCA
+(``hypoidlab.contact.hypoid_ltca.run_hypoid_ltca``) over ``n_roll`` positions
+
+* for one load case: the geometry time (rigid TCA, cell gaps, compliance assembly and the
+  untracked-pair check of every position; depends on the surfaces only), the solve time of the
+  load (load distributions and their post-processing) and the total;
+* for all loads of the config (the stage's work): geometry once, the solve time of each load,
+  the total;
+* the peer: the same one load case with the gap-field geometry on the array (NumPy) version of
+  the line-surface intersection (``FlankSurface(backend="numpy")``, the implementation before
+  the compiled kernel), with the largest relative differences of tvms, lte and emf between the
+  two (round-off);
+
+plus the problem sizes and the peak resident memory. Targets: compliance <= 2 min per member,
+one load case <= 10 s. Times are wall and CPU seconds (the machine may be shared). The last
+line of the output is one JSON object.
 """
 
 from __future__ import annotations
@@ -18,6 +28,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("MKL_NUM_THREADS", "1")
+
 import resource
 import subprocess
 import sys
@@ -49,6 +64,8 @@ def main(argv=None):
     ap.add_argument("--torque", type=float, default=4000.0)
     ap.add_argument("--n-pairs", type=int, default=None, help="override hypoid.ltca.n_pairs")
     ap.add_argument("--skip-fe", action="store_true", help="do not build the FE compliance (stand-in)")
+    ap.add_argument("--no-peer", action="store_true", help="skip the NumPy-geometry peer run")
+    ap.add_argument("--no-all-loads", action="store_true", help="skip the run over all loads of the config")
     args = ap.parse_args(argv)
 
     from hypoidlab.config import validate
@@ -101,18 +118,55 @@ def main(argv=None):
     t0 = time.perf_counter()
     contact = contact_compliance(gp, E, nu, E, nu, near=lt["contact_near"], order=lt["contact_order"])
     out["contact_compliance_time_s"] = time.perf_counter() - t0
-    model = HypoidLTCAModel(geo, comps["pinion"], comps["gear"], contact, n_pairs=lt["n_pairs"],
-                            cutoff=lt["separation_cutoff"])
-    t0 = time.perf_counter()
-    res = run_hypoid_ltca(model, [args.torque], lt["n_roll"], kkt_tol=lt["kkt_tolerance"])
-    out["ltca_time_one_load_s"] = time.perf_counter() - t0
+
+    def make_model(backend="compiled"):
+        g = PairGeometry(gp, gg, placement_of(surfaces, "pinion", side, z1),
+                         placement_of(surfaces, "gear", side, z2))
+        g.surface.backend = g.pin_surface.backend = backend
+        return HypoidLTCAModel(g, comps["pinion"], comps["gear"], contact, n_pairs=lt["n_pairs"],
+                               cutoff=lt["separation_cutoff"])
+
+    def timed(model, loads):
+        t0, c0 = time.perf_counter(), time.process_time()
+        res = run_hypoid_ltca(model, loads, lt["n_roll"], kkt_tol=lt["kkt_tolerance"],
+                              readout_order=lt["contact_order"])
+        return res, time.perf_counter() - t0, time.process_time() - c0
+
+    t0 = time.perf_counter()  # compile or load the cached kernel once, outside the timings
+    geo.surface.intersect(gg.position.reshape(-1, 3)[:2], gg.normal.reshape(-1, 3)[:2])
+    out["kernel_load_s"] = time.perf_counter() - t0
+    res, wall, cpu = timed(make_model(), [args.torque])
+    tm = res.timing
+    out.update(one_load_total_wall_s=wall, one_load_total_cpu_s=cpu,
+               geometry_wall_s=float(tm["geometry"][0]), geometry_cpu_s=float(tm["geometry"][1]),
+               solve_one_load_wall_s=float(tm["solve"][0, 0]), solve_one_load_cpu_s=float(tm["solve"][0, 1]))
+    out["ltca_time_one_load_s"] = wall  # name kept from earlier versions of this benchmark
     rr = res.roll
-    out.update(cells_per_pair=int(geo.n_nodes), pairs=int(model.n_pairs),
+    out.update(cells_per_pair=int(geo.n_nodes), pairs=int(lt["n_pairs"]),
                cells_in_qp_max=int(rr.n_cells.max()), loaded_cells_max=int(rr.n_loaded.max()),
                contact_ratio=float(rr.contact_ratio()[0]),
                max_torque_residual=float(rr.torque_residual.max()),
                ced_discrepancy_mean=float(res.ced_discrepancy.mean()),
-               peak_memory_MiB=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)
+               ced_contact_discrepancy_mean=float(res.ced_contact_discrepancy.mean()))
+    if not args.no_peer:
+        peer, pwall, pcpu = timed(make_model("numpy"), [args.torque])
+        pr = peer.roll
+        out.update(peer_one_load_total_wall_s=pwall, peer_one_load_total_cpu_s=pcpu,
+                   peer_geometry_wall_s=float(peer.timing["geometry"][0]),
+                   peer_geometry_cpu_s=float(peer.timing["geometry"][1]),
+                   speedup_geometry_cpu=float(peer.timing["geometry"][1] / tm["geometry"][1]))
+        for name, a, b in (("tvms", rr.tvms, pr.tvms), ("lte", rr.lte, pr.lte), ("emf", rr.emf, pr.emf)):
+            out[f"peer_max_rel_diff_{name}"] = float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
+    if not args.no_all_loads:
+        loads = sorted(float(x) for x in lt["loads"])
+        full, fwall, fcpu = timed(make_model(), loads)
+        sv = full.timing["solve"]
+        out.update(all_loads=len(loads), all_loads_total_wall_s=fwall, all_loads_total_cpu_s=fcpu,
+                   all_loads_geometry_wall_s=float(full.timing["geometry"][0]),
+                   all_loads_geometry_cpu_s=float(full.timing["geometry"][1]),
+                   all_loads_solve_per_load_wall_s=[round(float(x), 3) for x in sv[:, 0]],
+                   all_loads_solve_per_load_cpu_s=[round(float(x), 3) for x in sv[:, 1]])
+    out["peak_memory_MiB"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(json.dumps(out, sort_keys=True))
 
 

@@ -7,6 +7,8 @@ mesh-frequency periodicity, edge contact, and the failures that must name load a
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -288,3 +290,93 @@ def test_tca_comparison_periodic_interpolation():
     assert out["tca_path"][1].shape == (3, 2)
     with pytest.raises(ArtefactError, match="coast_phi1"):
         tca_comparison(ds, "coast", roll, z1)
+
+
+def test_compiled_intersection_matches_numpy(spur):
+    """The numba line-surface kernel reproduces the array reference, interior and edge points."""
+    from hypoidlab.contact.separation import FlankSurface
+
+    gg = spur[2]
+    fc, fn = FlankSurface(gg), FlankSurface(gg, backend="numpy")
+    rng = np.random.default_rng(3)
+    P0 = gg.position.reshape(-1, 3)
+    n = gg.normal.reshape(-1, 3) + rng.normal(scale=0.05, size=P0.shape)
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    P = np.concatenate([P0 + rng.normal(scale=2e-4, size=P0.shape),  # interior
+                        P0 + 0.3 * (P0 - P0.mean(0))])  # beyond the flank: edge solutions
+    n = np.concatenate([n, n])
+    a, b = fc.intersect(P, n), fn.intersect(P, n)
+    for x, y in zip(a, b):
+        np.testing.assert_allclose(x, y, rtol=0, atol=1e-12 * max(1.0, float(np.max(np.abs(y)))))
+    assert np.any(np.linalg.norm(b[3], axis=1) > 1e-6)  # some points did end on the flank edge
+    with pytest.raises(ValueError, match="backend"):
+        FlankSurface(gg, backend="fortran")
+
+
+def test_geometry_backends_agree(spur):
+    """Rigid TCA and cell gaps of the compiled kernel equal those of the NumPy reference."""
+    m1, m2 = _model(spur), _model(spur)
+    m2.geo.surface.backend = m2.geo.pin_surface.backend = "numpy"
+    phi_c = m1.find_centre()
+    for phi1 in (phi_c - 0.3 * m1.pitch, phi_c + 0.1 * m1.pitch):
+        p1, p2 = m1.position(phi1, phi_c), m2.position(phi1, phi_c)
+        assert abs(p1.phi2 - p2.phi2) <= 1e-13
+        np.testing.assert_array_equal(p1.node, p2.node)
+        s1, s2 = p1.cell_arrays()[0], p2.cell_arrays()[0]
+        np.testing.assert_allclose(s1, s2, rtol=0, atol=1e-14)
+
+
+def test_ced_from_load_centre_displacements(spur, base):
+    """CED from the elastic displacement of both members at each pair's load centre: the exact
+    decomposition into separation and gap parts, the half-space constant recovered from the
+    model, and the displacement field evaluated at a cell point equal to (C p) there."""
+    from hypoidlab.contact.boussinesq import compliance_factor
+    from hypoidlab.contact.hypoid_ltca import half_space_factor, load_centre_displacements
+
+    model, res = base
+    assert half_space_factor(model) == pytest.approx(compliance_factor(E, NU, E, NU), rel=1e-12)
+    d = res.ced_contact_discrepancy
+    np.testing.assert_allclose(d, res.ced_separation_term + res.ced_gap_term, rtol=0, atol=1e-12)
+    # a pair carries load ⇒ its load centre has an approach; unloaded pairs have none
+    loaded = res.roll.pair_force > 0
+    assert np.all(np.isfinite(res.centre_approach[loaded])) and np.all(np.isnan(res.centre_approach[~loaded]))
+    # separations at the load centres only ever reduce the displacement CED (the rigid position is
+    # set on the cells' closest points, the spline between them may sit lower by a few nm: 1e-4 θ)
+    assert np.all(res.ced_separation_term <= 1e-4)
+    # where one pair carries the whole load the load centre sits on the rigid contact line: the
+    # displacement CED is the TE CED up to the cell model's gap there
+    single = loaded.sum(-1) == 1
+    assert np.all(np.abs(res.ced_separation_term[single]) < 2e-2)
+    # read-out at a loaded cell (one loaded cell: the load centre is that cell's point) equals C p
+    j = int(np.flatnonzero(single[-1])[0])
+    r = model.results[(j, LOADS[-1])]
+    pos = model.positions[j]
+    keep = r.solution.p > 0
+    k0 = int(np.argmax(r.solution.p))
+    p1 = np.zeros_like(r.solution.p)
+    p1[k0] = 1.0
+    one = dataclasses.replace(r, solution=dataclasses.replace(r.solution, p=p1))
+    _, w, _, _, _ = load_centre_displacements(model, pos, one, order=6)
+    a = int(r.cells_pair[k0])
+    Cp = pos.C[:, k0] if pos.C.shape[0] == r.cells_pair.size else model.assemble(
+        pos, r.cells_pair, r.cells_node, r.cells_pair, r.cells_node)[:, k0]
+    # the read-out box is centred on the cell's point, which lies within half a cell of the node
+    # the engine's collocation uses: a few per mille of the self-influence, measured 0.8 %
+    assert keep[k0] and w[a] == pytest.approx(Cp[k0], rel=2e-2)
+
+
+def test_non_convergence_names_load_and_position(spur):
+    """A compliance that is not positive definite cannot be solved: the error names both."""
+    model = _model(spur, scale=-2e-11)
+    model.contact = -np.abs(model.contact)
+    with pytest.raises(HypoidLTCAError, match=r"did not converge: .*pinion angle .* gear torque 500 N m"):
+        run_hypoid_ltca(model, [500.0], 8)
+
+
+def test_missing_pinion_tip_is_an_error(base):
+    from hypoidlab.io import ArtefactError
+    from hypoidlab.stages.hypoid_ltca import boundary_from
+
+    surf, _, pair = _fake_inputs(base[0])
+    with pytest.raises(ArtefactError, match="pinion_drive_u_tip"):
+        boundary_from(surf, pair, "drive")

@@ -24,38 +24,42 @@ The engine (:mod:`hypoidlab.contact.ltca`, :mod:`~hypoidlab.contact.separation`,
   body frame, or (L, h) along/normal to the pitch generatrix when the gear blank is given,
   :func:`hypoidlab.geometry.hypoid.tca.projected_coordinates`): the gear point met by every
   pinion node, and the cell pressures p_k / A_k (A_k the tributary area of the pinion node).
-* **Node-based CED** (Wang et al. 2024, "Comparison of meshing characteristics and dynamic
-  behavior of hypoid gear drive under different load conditions", Adv. Mech. Eng. 16,
-  doi 10.1177/16878132241261471, eqs. 7–10: elastic displacement of the contact nodes =
-  actual displacement minus the rigid-rotation displacement at the actual member angles). In the
-  influence-coefficient model the relative elastic displacement of both members at loaded cell k
-  along n_k is w_k = (C p)_k = h_k θ − s_k + g_k (g_k = 0 on loaded cells). The nodes are
-  combined into one displacement along the line of action by virtual work with the EMF,
+* **CED from the contact displacements** (Wang et al. 2024, "Comparison of meshing
+  characteristics and dynamic behavior of hypoid gear drive under different load conditions",
+  Adv. Mech. Eng. 16, doi 10.1177/16878132241261471, eqs. 7–10: elastic displacement of the
+  meshing points = actual displacement minus the rigid-rotation displacement at the actual member
+  angles). :func:`load_centre_displacements` evaluates the elastic displacement field of both
+  members, w(x) = Σ_l C(x, l) p_l, at the load centre c_a of every loaded pair (FE influence
+  numbers interpolated at the parameters of c_a on both flanks, Boussinesq half-space read out
+  over a cell-sized box at c_a), and the pairs are combined by their torque shares:
 
-      CED_node = Σ_k p_k w_k / |F|,
+      CED_contact = λ_g Σ_a (T_a/T) w_a/h_a,
 
-  while the transmission-error CED of the engine is CED_TE = λ_g θ = λ_g (ute − lte). With the
-  torque Σ h_k p_k = T and the torque mismatch μ = (T − |F| λ_g)/T of the engine,
+  against the transmission-error CED of the engine, CED_TE = λ_g θ. With the unloaded separation
+  s_a and the loaded gap g_a = w_a + s_a − h_a θ at c_a, exactly
 
-      CED_node / CED_TE = (1 − σ) / (1 − μ),   σ = Σ_k p_k s_k / (T θ),
+      CED_contact/CED_TE − 1 = −Σ_a (T_a/T) s_a/(h_a θ) + Σ_a (T_a/T) g_a/(h_a θ):
 
-  exactly: the two definitions differ by the share σ of the rigid approach spent closing the
-  unloaded separations inside the contact patch and by the wrench pitch μ. Both, their relative
-  discrepancy and σ are stored. A second node-based value takes the deepest contact node instead
-  of the work average: CED_peak = λ_g max_k (w_k / h_k) over the loaded cells, the elastic
-  approach of the node at the rigid contact point scaled to the line of action; it differs from
-  CED_TE by −λ_g min_k(s_k/h_k)/(λ_g θ), i.e. by how far the nearest grid node lies from the rigid
-  contact point (a grid-resolution quantity).
+  pairs that share the load while their load centre still had an unloaded separation deflect
+  less than the mesh approaches (physics), and the cell model closes the gap only at its cell
+  points (discretisation; large at light load where the Hertzian patch is narrower than a cell).
+  Kept as diagnostics: the patch average CED_node = Σ_k p_k w_k/|F| over the loaded cells
+  (w_k = (C p)_k = h_k θ − s_k), which obeys CED_node/CED_TE = (1 − σ)/(1 − μ) exactly with
+  σ = Σ_k p_k s_k/(T θ) and the torque mismatch μ = (T − |F| λ_g)/T; and the deepest loaded cell,
+  CED_peak = λ_g max_k (w_k/h_k), which equals CED_TE to rounding because the rigid contact cell
+  has s = 0 (a kinematic consistency check, not an independent measurement).
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .ltca import LTCAModel, MemberCompliance, RollResult, roll_loop
+from .boussinesq import flank_coordinates, rectangle_integral
+from .ltca import LTCAModel, MemberCompliance, RollResult, _interp2, bilinear_weights, roll_loop
 from .separation import MemberPlacement, PairGeometry
 from .solver import SolverError
 
@@ -137,6 +141,13 @@ class HypoidLTCAResult:
     gap: np.ndarray  # (roll, pair, nu, nv) m, unloaded separation (inf: cannot touch)
     untracked_closure: np.ndarray  # (roll,) rad, smallest closure of the untracked neighbours
     pinion_teeth: np.ndarray  # (roll, pair) body tooth numbers
+    ced_contact: np.ndarray = None  # (load, roll) m, from the displacements at the load centres
+    centre_approach: np.ndarray = None  # (load, roll, pair) m, w_a
+    centre_separation: np.ndarray = None  # (load, roll, pair) m, s_a
+    centre_gap: np.ndarray = None  # (load, roll, pair) m, w_a + s_a − h_a θ
+    ced_separation_term: np.ndarray = None  # (load, roll) −Σ (T_a/T) s_a/(h_a θ)
+    ced_gap_term: np.ndarray = None  # (load, roll) Σ (T_a/T) g_a/(h_a θ)
+    timing: dict = None  # wall/CPU s: geometry (once for all loads), solve (per load)
 
     @property
     def ced_te(self) -> np.ndarray:
@@ -144,8 +155,13 @@ class HypoidLTCAResult:
 
     @property
     def ced_discrepancy(self) -> np.ndarray:
-        """(CED_node − CED_TE) / CED_TE."""
+        """(CED_node − CED_TE) / CED_TE (patch average, secondary diagnostic)."""
         return (self.ced_node - self.roll.ced) / self.roll.ced
+
+    @property
+    def ced_contact_discrepancy(self) -> np.ndarray:
+        """(CED_contact − CED_TE) / CED_TE = separation term + gap term (exactly)."""
+        return (self.ced_contact - self.roll.ced) / self.roll.ced
 
 
 def _edge_masks(shape: tuple[int, int]) -> dict[str, np.ndarray]:
@@ -179,17 +195,118 @@ def untracked_closure(model: HypoidLTCAModel, phi1: float, phi2: float, logical:
     return float(out)
 
 
+# ---------------------------------------------------------------------------------------------
+# CED from the elastic displacement at each pair's load centre
+# ---------------------------------------------------------------------------------------------
+def half_space_factor(model: LTCAModel) -> float:
+    """K = Σ(1 − ν²)/(πE) of both bodies, recovered from the far field of the model's contact
+    compliance (there C_ij = K/2 (I_ij/A_j + I_ji/A_i) with the cell-centre integral I of
+    :func:`hypoidlab.contact.boussinesq.rectangle_integral`, Johnson 1985 §3.2)."""
+    s, t, ds, dt = (a.ravel() for a in flank_coordinates(model.geo.pinion))
+    i, j = 0, s.size - 1  # opposite corners of the grid: beyond any near-field averaging
+    Iij = rectangle_integral(s[i], t[i], s[j], t[j], ds[j], dt[j]) / (ds[j] * dt[j])
+    Iji = rectangle_integral(s[j], t[j], s[i], t[i], ds[i], dt[i]) / (ds[i] * dt[i])
+    return float(2.0 * model.contact[i, j] / (Iij + Iji))
+
+
+def load_centre_displacements(model: LTCAModel, pos, res, order: int = 6, K: float | None = None):
+    """Elastic approach of both members at the load centre of every loaded pair (arrays (n_pairs,)).
+
+    The paper's CED (Wang et al. 2024, eqs. 7–10) is the displacement of the meshing point that
+    is not rigid rotation: actual minus rigid-rotation displacement of both members' contact
+    points. Here, for pair a with force F_a = Σ_{k∈a} p_k:
+
+    * its load centre c_a = Σ p_k r_k / F_a and normal n_a = Σ p_k n_k/|Σ p_k n_k|; the line
+      c_a + t n_a is projected on both flank splines (pinion and gear parameters of c_a);
+    * w_a = the normal displacement of both members at c_a from the solved forces of every pair
+      and the compliance of the model evaluated *at that point* (not at a grid node): pinion and
+      gear bulk FE influence numbers interpolated bilinearly at the parameters of c_a on each flank
+      (tooth offsets as in the engine), plus the half-space (Boussinesq) displacement of the pair's
+      own loaded cells averaged over a cell-sized patch centred at c_a (the read-out the engine's
+      collocation uses, Johnson 1985 §3.2);
+    * h_a = (a_2 × (c_a − o_2))·n_a, and the unloaded separation s_a along n_a between the two
+      flank splines at c_a (geometry, from the rigid TCA position).
+
+    Returns (force, w, h, s, gap) with gap = w + s − h θ, the loaded gap at c_a (≈ 0 when the load
+    centre lies inside the contact patch; the identity w = h θ − s + gap is exact by definition).
+    Pairs without load have NaN."""
+    geo = model.geo
+    npair = model.n_pairs
+    p, pa, na = res.solution.p, res.cells_pair, res.cells_node
+    theta = res.solution.theta
+    on = p > 0
+    p, pa, na = p[on], pa[on], na[on]
+    r = np.array([pos.gaps[a].point[k] for a, k in zip(pa, na)]).reshape(-1, 3)
+    n = np.array([pos.gaps[a].normal[k] for a, k in zip(pa, na)]).reshape(-1, 3)
+    ug = np.array([pos.gaps[a].u_gear[k] for a, k in zip(pa, na)])
+    vg = np.array([pos.gaps[a].v_gear[k] for a, k in zip(pa, na)])
+    if K is None:
+        K = half_space_factor(model)
+    s_n, t_n, ds_n, dt_n = (x.ravel() for x in flank_coordinates(geo.pinion))
+    g1, w1 = np.polynomial.legendre.leggauss(order)
+    gx, gy = (a.ravel() for a in np.meshgrid(g1, g1, indexing="ij"))
+    gw = 0.25 * np.outer(w1, w1).ravel()
+    pin = geo.pinion
+    out = {k: np.full(npair, np.nan) for k in ("F", "w", "h", "s", "gap")}
+    a2, o2 = geo.gear_place.axis, geo.gear_place.centre
+    for A in np.unique(pa):
+        sel = pa == A
+        FA = float(p[sel].sum())
+        c = (p[sel, None] * r[sel]).sum(0) / FA
+        nv = (p[sel, None] * n[sel]).sum(0)
+        nA = nv / np.linalg.norm(nv)
+        kp, kg = pos.pinion_teeth[A], pos.gear_teeth[A]
+        # both flanks along the normal line through c_a (body frames of the pair's teeth)
+        Pp = geo.pin_place.to_body(c[None], pos.phi1, kp)
+        npb = geo.pin_place.to_body(nA[None], pos.phi1, kp, vector=True)
+        tp, up, vp, _ = geo.pin_surface.intersect(Pp, npb)
+        Pg = geo.gear_place.to_body(c[None], pos.phi2, kg)
+        ngb = geo.gear_place.to_body(nA[None], pos.phi2, kg, vector=True)
+        tg, uga, vga, _ = geo.surface.intersect(Pg, ngb)
+        w = 0.0
+        ip, wp = bilinear_weights(model.cp.u, model.cp.v, up, vp)
+        ig, wg = bilinear_weights(model.cg.u, model.cg.v, uga, vga)
+        for B in np.unique(pa):
+            sb = pa == B
+            Cp = model.cp.block(kp - pos.pinion_teeth[B])
+            if Cp is not None:
+                w += float(_interp2(Cp, ip, wp, model._pin_idx[na[sb]], model._pin_w[na[sb]])[0] @ p[sb])
+            Cg = model.cg.block(kg - pos.gear_teeth[B])
+            if Cg is not None:
+                igb, wgb = bilinear_weights(model.cg.u, model.cg.v, ug[sb], vg[sb])
+                w += float(_interp2(Cg, ig, wg, igb, wgb)[0] @ p[sb])
+        # half-space part: the pair's own cells, read out over a cell-sized patch centred at c_a
+        iw, ww = bilinear_weights(pin.u, pin.v, up, vp)
+        sc, tc = float(ww[0] @ s_n[iw[0]]), float(ww[0] @ t_n[iw[0]])
+        dsc, dtc = float(ww[0] @ ds_n[iw[0]]), float(ww[0] @ dt_n[iw[0]])
+        src = na[sel]
+        # order² Gauss points of the box at once (the quadrature of patch_mean_integral)
+        I = rectangle_integral((sc + 0.5 * gx * dsc)[:, None], (tc + 0.5 * gy * dtc)[:, None], s_n[src][None],
+                               t_n[src][None], ds_n[src][None], dt_n[src][None])
+        w += float(K * (gw @ I / (ds_n[src] * dt_n[src])) @ p[sel])
+        h = float(np.cross(a2, c - o2) @ nA)
+        s_un = float(tg[0] - tp[0])
+        out["F"][A], out["w"][A], out["h"][A], out["s"][A] = FA, w, h, s_un
+        out["gap"][A] = w + s_un - h * theta
+    return out["F"], out["w"], out["h"], out["s"], out["gap"]
+
+
 def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: int,
                     boundary: FlankBoundary = FlankBoundary(), phi_centre: float | None = None,
                     single_pair: bool = False, kkt_tol: float = 1e-8, cycles: int = 1,
-                    progress: Callable[[int, str], None] | None = None) -> HypoidLTCAResult:
+                    progress: Callable[[int, str], None] | None = None,
+                    readout_order: int = 6) -> HypoidLTCAResult:
     """LTCA over one mesh cycle of ``n_roll`` positions at every gear torque (N m).
 
     Runs :func:`hypoidlab.contact.ltca.roll_loop` and then, per (load, position): checks the
     torque balance (≤ 1e-9 relative, also enforced by the solver) and complementarity
     (``kkt_tol``), edge contact, contact beyond truncated grid edges (``boundary``), and that no
-    untracked pair could touch; computes the node-based CED and the pressures. Raises
-    :class:`HypoidLTCAError` naming the load and the position."""
+    untracked pair could touch; computes the CED from the displacements at the pairs' load
+    centres (:func:`load_centre_displacements`, half-space read-out with ``readout_order``² Gauss
+    points), the patch-averaged node CED and the pressures. Raises :class:`HypoidLTCAError`
+    naming the load and the position. ``timing`` of the result: wall and CPU seconds of the
+    geometry (rigid TCA, cells, compliance and untracked-pair check of every position, once for
+    all loads) and of the solves of each load (load distribution and its post-processing)."""
     torques = np.asarray(torques, float)
     model.record, model.positions, model.results = True, [], {}
     model._phi2_last = None
@@ -198,8 +315,9 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
                        single_pair=single_pair, progress=progress)
     except SolverError as exc:
         raise HypoidLTCAError(f"hypoid LTCA did not converge: {exc}") from exc
-    except RuntimeError as exc:
-        raise HypoidLTCAError(f"hypoid LTCA rigid contact failed: {exc}") from exc
+    except RuntimeError as exc:  # unloaded geometry: the same at every load
+        raise HypoidLTCAError(f"hypoid LTCA rigid contact failed (unloaded, so at every gear torque "
+                              f"{', '.join(f'{T:.6g}' for T in torques)} N m): {exc}") from exc
     finally:
         model.record = False
     nl, nr = rr.emf.shape
@@ -215,12 +333,20 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
     gear_pt = np.full((nr, npair, *shp, 3), np.nan)
     gap_arr = np.full((nr, npair, *shp), np.inf)
     closure_out = np.full(nr, np.inf)
+    c_w, c_s, c_g = (np.full((nl, nr, npair), np.nan) for _ in range(3))
+    ced_contact = np.zeros((nl, nr))
+    term_s, term_g = np.zeros((nl, nr)), np.zeros((nl, nr))
     theta_max = rr.theta.max(axis=0)
     surf = model.geo.surface
+    K = half_space_factor(model)
+    geo_clock = np.array(rr.timing["geometry"], float)
+    solve_clock = np.array(rr.timing["solve"], float)
     for j, pos in enumerate(model.positions):
         where = f"pinion angle {pos.phi1:.6g} rad (roll position {j})"
         logical = [model.sense * k for k in pos.pinion_teeth]
+        t0 = (time.perf_counter(), time.process_time())
         closure_out[j] = untracked_closure(model, pos.phi1, pos.phi2, logical)
+        geo_clock += (time.perf_counter() - t0[0], time.process_time() - t0[1])
         if closure_out[j] <= theta_max[j]:
             il = int(np.argmax(rr.theta[:, j]))
             raise HypoidLTCAError(
@@ -232,6 +358,7 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
             gear_pt[j, a] = S.reshape(*shp, 3)
             gap_arr[j, a] = g.s.reshape(shp)
         for il, T in enumerate(torques):
+            t0 = (time.perf_counter(), time.process_time())
             res = model.results[(j, float(T))]
             sol = res.solution
             lab = f"hypoid LTCA at {where}, gear torque {T:.6g} N m"
@@ -249,6 +376,14 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
             ced_node[il, j] = float(p @ w) / fmag
             ced_peak[il, j] = res.lambda_gear * float(np.max((w / h)[loaded]))
             sigma[il, j] = float(p @ s) / (T * sol.theta)
+            _, wA, hA, sA, gA = load_centre_displacements(model, pos, res, readout_order, K)
+            c_w[il, j], c_s[il, j], c_g[il, j] = wA, sA, gA
+            TA = np.bincount(pa, weights=p * h, minlength=npair)  # pair torques
+            ok = np.isfinite(wA)
+            share = TA[ok] / T
+            ced_contact[il, j] = res.lambda_gear * float(share @ (wA[ok] / hA[ok]))
+            term_s[il, j] = -float(share @ (sA[ok] / (hA[ok] * sol.theta)))
+            term_g[il, j] = float(share @ (gA[ok] / (hA[ok] * sol.theta)))
             for e, name in enumerate(EDGES[:4]):
                 on = loaded & pin_edges[name][na]
                 edge_force[il, j, e] = float(p[on].sum())
@@ -262,11 +397,13 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
                     raise HypoidLTCAError(
                         f"{lab}: contact beyond the modelled tooth boundary at the {name.replace('_', ' ')} "
                         f"({edge_force[il, j, e]:.4g} N on a truncated grid edge); extend the flank grid")
+            solve_clock[il] += (time.perf_counter() - t0[0], time.process_time() - t0[1])
         pressure[:, j] = rr.force_map[:, j] / area.reshape(shp)
     teeth_body = rr.pinion_teeth.copy()
     rr.pinion_teeth = model.sense * rr.pinion_teeth  # logical numbering for contact_ratio
     return HypoidLTCAResult(rr, ced_node, ced_peak, sigma, edge_force, rr.force_map, pressure, gear_pt,
-                            gap_arr, closure_out, teeth_body)
+                            gap_arr, closure_out, teeth_body, ced_contact, c_w, c_s, c_g, term_s, term_g,
+                            timing={"geometry": geo_clock, "solve": solve_clock})
 
 
 def projected_plane(points_body: np.ndarray, gear_blank=None) -> np.ndarray:

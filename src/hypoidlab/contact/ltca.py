@@ -45,6 +45,7 @@ when the force system has no wrench pitch (spur), and to within the pitch term
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
@@ -447,6 +448,9 @@ class RollResult:
     pair_gap: np.ndarray  # (load, roll, pair) 1, smallest loaded gap g_k/(h_k θ) of a pair, 0 if loaded
     phi_centre: float
     z_pinion: int
+    #: wall/CPU seconds: ``geometry`` (rigid TCA, cells, compliance of every position, computed once
+    #: and shared by all loads) and ``solve`` (load, 2) per load (load distributions, meshing quantities)
+    timing: dict = field(default_factory=dict)
 
     @property
     def lte(self):
@@ -520,9 +524,13 @@ def roll_loop(model: LTCAModel, torques: Sequence[float], n_roll: int, cycles: i
         raise ValueError("roll_loop: torques must be a non-empty list of positive gear torques (N m)")
     if n_roll < 2 or cycles < 1:
         raise ValueError("roll_loop: need n_roll >= 2 and cycles >= 1")
+    clock = np.zeros(2)  # wall, CPU of the geometry
+    t_geo = (time.perf_counter(), time.process_time())
     if phi_centre is None:
         phi_centre = model.find_centre()
     model._phi2_last = None
+    clock += (time.perf_counter() - t_geo[0], time.process_time() - t_geo[1])
+    t_solve = np.zeros((torques.size, 2))
     n = n_roll * cycles
     roll = phi_centre - 0.5 * model.pitch + model.pitch * np.arange(n) / n_roll
     nl, npair = torques.size, model.n_pairs
@@ -538,10 +546,13 @@ def roll_loop(model: LTCAModel, torques: Sequence[float], n_roll: int, cycles: i
     ute = np.zeros(n)
     warm: list[set | None] = [None] * nl
     for j, phi1 in enumerate(roll):
+        t0 = (time.perf_counter(), time.process_time())
         pos = model.position(float(phi1), phi_centre)
+        clock += (time.perf_counter() - t0[0], time.process_time() - t0[1])
         teeth[j] = pos.pinion_teeth
         ute[j] = pos.ute
         for il, T in enumerate(torques):
+            t0 = (time.perf_counter(), time.process_time())
             lab = f"LTCA at pinion angle {phi1:.6g} rad, gear torque {T:.6g} N m"
             res = model.solve(pos, float(T), warm[il], label=lab)
             sol = res.solution
@@ -572,9 +583,11 @@ def roll_loop(model: LTCAModel, torques: Sequence[float], n_roll: int, cycles: i
                     r1 = model.solve(pos, float(T), warm[il], pairs=[a], label=f"{lab}, pair {a} alone")
                     ced = r1.lambda_gear * (r1.solution.theta - pos.closure[a])
                     pair_k[il, j, a] = np.linalg.norm(r1.force) / ced if ced > 0 else 0.0
+            t_solve[il] += (time.perf_counter() - t0[0], time.process_time() - t0[1])
         if progress is not None:
             progress(j + 1, f"pinion angle {phi1:+.5f} rad, ute {pos.ute:+.3e} rad")
     out = RollResult(torques, roll, teeth, ute, R["theta"], R["emf"], vec["F"], vec["emp"], vec["loa"],
                      R["lam_p"], R["lam_g"], pair_force, R["kt"], pair_k, R["tres"], R["kkt"], R["tmis"],
-                     R["ncell"], R["nload"], R["iters"], fmap, pgap, phi_centre, model.geo.pin_place.z)
+                     R["ncell"], R["nload"], R["iters"], fmap, pgap, phi_centre, model.geo.pin_place.z,
+                     timing={"geometry": clock.copy(), "solve": t_solve})
     return out

@@ -38,6 +38,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 from scipy.interpolate import NdBSpline, make_interp_spline
 from scipy.spatial import cKDTree
 
@@ -115,11 +116,194 @@ def _tributary(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate([[x[0]], mid]), np.concatenate([mid, [x[-1]]])
 
 
+# ---------------------------------------------------------------------------------------------
+# compiled line–surface intersection (the hot loop of the gap field)
+# ---------------------------------------------------------------------------------------------
+@njit(cache=True, inline="always")
+def _basis_d1(t, k, x, ndu, left, right, N, dN):
+    """Span and the k + 1 non-zero B-spline basis values and first derivatives at x.
+
+    Cox–de Boor triangle (Piegl & Tiller, *The NURBS Book*, 2nd ed., 1997, algorithms A2.1–A2.3,
+    first derivative only): N'_{i,k} = k [N_{i,k−1}/(t_{i+k} − t_i) − N_{i+1,k−1}/(t_{i+k+1} − t_{i+1})].
+    Work arrays ``ndu`` (k+1, k+1), ``left``, ``right`` and outputs ``N``, ``dN`` (k+1,) are given."""
+    n = t.size - k - 1
+    lo, hi = k, n - 1  # the span: largest i in [k, n − 1] with t[i] <= x (bisection)
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if t[mid] <= x:
+            lo = mid
+        else:
+            hi = mid - 1
+    span = lo
+    ndu[0, 0] = 1.0
+    for j in range(1, k + 1):
+        left[j] = x - t[span + 1 - j]
+        right[j] = t[span + j] - x
+        saved = 0.0
+        for r in range(j):
+            ndu[j, r] = right[r + 1] + left[j - r]
+            temp = ndu[r, j - 1] / ndu[j, r]
+            ndu[r, j] = saved + right[r + 1] * temp
+            saved = left[j - r] * temp
+        ndu[j, j] = saved
+    for r in range(k + 1):
+        N[r] = ndu[r, k]
+        d = 0.0
+        if r >= 1:
+            d += ndu[r - 1, k - 1] / ndu[k, r - 1]
+        if r <= k - 1:
+            d -= ndu[r, k - 1] / ndu[k, r]
+        dN[r] = k * d
+    return span
+
+
+@njit(cache=True, inline="always")
+def _surface_point(tu, tv, c, k, u, v, S, Su, Sv, work):
+    """S(u, v), S_u, S_v of the tensor-product spline (coefficients c[i, j, xyz]) into S, Su, Sv;
+    ``work`` = (ndu, left, right, Nu, dNu, Nv, dNv) work arrays."""
+    ndu, left, right, Nu, dNu, Nv, dNv = work
+    su = _basis_d1(tu, k, u, ndu, left, right, Nu, dNu)
+    sv = _basis_d1(tv, k, v, ndu, left, right, Nv, dNv)
+    for d in range(3):
+        S[d] = 0.0
+        Su[d] = 0.0
+        Sv[d] = 0.0
+    for a in range(k + 1):
+        ia = su - k + a
+        for b in range(k + 1):
+            jb = sv - k + b
+            w, wu, wv = Nu[a] * Nv[b], dNu[a] * Nv[b], Nu[a] * dNv[b]
+            for d in range(3):
+                cc = c[ia, jb, d]
+                S[d] += w * cc
+                Su[d] += wu * cc
+                Sv[d] += wv * cc
+
+
+@njit(cache=True)
+def _solve3(A, b, x):
+    """x = A⁻¹ b for a 3 × 3 system, Gaussian elimination with partial pivoting (A, b overwritten).
+    Returns False for a singular matrix."""
+    for col in range(3):
+        piv = col
+        for r in range(col + 1, 3):
+            if abs(A[r, col]) > abs(A[piv, col]):
+                piv = r
+        if A[piv, col] == 0.0:
+            return False
+        if piv != col:
+            for cc in range(3):
+                A[col, cc], A[piv, cc] = A[piv, cc], A[col, cc]
+            b[col], b[piv] = b[piv], b[col]
+        for r in range(col + 1, 3):
+            f = A[r, col] / A[col, col]
+            for cc in range(col, 3):
+                A[r, cc] -= f * A[col, cc]
+            b[r] -= f * b[col]
+    for r in range(2, -1, -1):
+        s = b[r]
+        for cc in range(r + 1, 3):
+            s -= A[r, cc] * x[cc]
+        x[r] = s / A[r, r]
+    return True
+
+
+@njit(cache=True)
+def _intersect_kernel(tu, tv, c, k, P, n, u0, v0, ulo, uhi, vlo, vhi, tol_u, tol_v, max_iter):
+    """Gauss–Newton of :meth:`FlankSurface.intersect`, one point at a time (same iteration, same
+    stopping rule and bound handling as the array version, which is kept as the reference)."""
+    m = P.shape[0]
+    t_out = np.empty(m)
+    u_out = np.empty(m)
+    v_out = np.empty(m)
+    res = np.empty((m, 3))
+    S = np.empty(3)
+    Su = np.empty(3)
+    Sv = np.empty(3)
+    J = np.empty((3, 3))
+    A = np.empty((3, 3))
+    r = np.empty(3)
+    b = np.empty(3)
+    step = np.empty(3)
+    work = (np.empty((k + 1, k + 1)), np.empty(k + 1), np.empty(k + 1), np.empty(k + 1), np.empty(k + 1),
+            np.empty(k + 1), np.empty(k + 1))
+    for i in range(m):
+        u = min(max(u0[i], ulo), uhi)
+        v = min(max(v0[i], vlo), vhi)
+        _surface_point(tu, tv, c, k, u, v, S, Su, Sv, work)
+        t = 0.0
+        for d in range(3):
+            t += (S[d] - P[i, d]) * n[i, d]
+        for _ in range(max_iter):
+            for d in range(3):
+                r[d] = S[d] - P[i, d] - t * n[i, d]
+                J[d, 0] = Su[d]
+                J[d, 1] = Sv[d]
+                J[d, 2] = -n[i, d]
+            for p in range(3):
+                b[p] = 0.0
+                for d in range(3):
+                    b[p] += J[d, p] * r[d]
+                for q in range(3):
+                    s = 0.0
+                    for d in range(3):
+                        s += J[d, p] * J[d, q]
+                    A[p, q] = s
+            if not _solve3(A, b, step):
+                break
+            for p in range(3):
+                step[p] = -step[p]
+            fu = (u <= ulo and step[0] < 0) or (u >= uhi and step[0] > 0)
+            fv = (v <= vlo and step[1] < 0) or (v >= vhi and step[1] > 0)
+            if fu or fv:
+                if fu:
+                    for d in range(3):
+                        J[d, 0] = 0.0
+                if fv:
+                    for d in range(3):
+                        J[d, 1] = 0.0
+                for p in range(3):
+                    b[p] = 0.0
+                    for d in range(3):
+                        b[p] += J[d, p] * r[d]
+                    for q in range(3):
+                        s = 0.0
+                        for d in range(3):
+                            s += J[d, p] * J[d, q]
+                        A[p, q] = s
+                if fu:
+                    A[0, 0] = 1.0
+                if fv:
+                    A[1, 1] = 1.0
+                if not _solve3(A, b, step):
+                    break
+                for p in range(3):
+                    step[p] = -step[p]
+            u_new = min(max(u + step[0], ulo), uhi)
+            v_new = min(max(v + step[1], vlo), vhi)
+            done = abs(u_new - u) <= tol_u and abs(v_new - v) <= tol_v
+            u, v = u_new, v_new
+            _surface_point(tu, tv, c, k, u, v, S, Su, Sv, work)
+            t = 0.0
+            for d in range(3):
+                t += (S[d] - P[i, d]) * n[i, d]
+            if done:
+                break
+        t_out[i] = t
+        u_out[i] = u
+        v_out[i] = v
+        for d in range(3):
+            res[i, d] = S[d] - P[i, d] - t * n[i, d]
+    return t_out, u_out, v_out, res
+
+
 @dataclass
 class FlankSurface:
     """Bicubic (or lower-order for small grids) spline interpolant S(u, v) of a flank grid."""
 
     grid: FlankGrid
+    #: "compiled" (numba kernel, one point at a time) or "numpy" (the array reference version)
+    backend: str = "compiled"
     _spline: NdBSpline = field(init=False, repr=False)
     _tree: cKDTree = field(init=False, repr=False)
 
@@ -131,7 +315,12 @@ class FlankSurface:
             ku = kv = min(ku, kv)
         su = make_interp_spline(g.u, g.position, k=ku, axis=0)
         sv = make_interp_spline(g.v, su.c, k=kv, axis=1)
+        if self.backend not in ("compiled", "numpy"):
+            raise ValueError(f"FlankSurface: backend must be 'compiled' or 'numpy', not {self.backend!r}")
         self._spline = NdBSpline((su.t, sv.t), np.moveaxis(sv.c, 0, 1), ku)
+        self._knots = (np.ascontiguousarray(su.t, float), np.ascontiguousarray(sv.t, float))
+        self._coef = np.ascontiguousarray(np.moveaxis(sv.c, 0, 1), float)
+        self._degree = int(ku)
         self._tree = cKDTree(g.position.reshape(-1, 3))
         self.u_range = (float(g.u[0]), float(g.u[-1]))
         self.v_range = (float(g.v[0]), float(g.v[-1]))
@@ -153,12 +342,26 @@ class FlankSurface:
         Returns (t, u, v, residual) with residual = S(u, v) − P − t n (zero for an interior
         intersection, the tangential offset to the flank edge otherwise). Gauss–Newton with the
         parameters projected into the grid's box; a parameter at its bound whose step points
-        outward is frozen for that step.
+        outward is frozen for that step. The ``compiled`` backend runs the same iteration point by
+        point in a numba kernel (spline basis by Cox–de Boor, 3 × 3 solves by elimination); the
+        ``numpy`` backend is the array version it is tested against (same results to round-off).
         """
         P = np.asarray(P, float)
         n = np.asarray(n, float)
         if u0 is None or v0 is None:
             u0, v0 = self.nearest_parameters(P)
+        if self.backend == "numpy":
+            return self._intersect_numpy(P, n, u0, v0, max_iter, tol)
+        (ulo, uhi), (vlo, vhi) = self.u_range, self.v_range
+        Pc, nc = np.ascontiguousarray(P.reshape(-1, 3)), np.ascontiguousarray(n.reshape(-1, 3))
+        return _intersect_kernel(self._knots[0], self._knots[1], self._coef, self._degree, Pc, nc,
+                                 np.ascontiguousarray(np.broadcast_to(np.asarray(u0, float), P.shape[:1])),
+                                 np.ascontiguousarray(np.broadcast_to(np.asarray(v0, float), P.shape[:1])),
+                                 ulo, uhi, vlo, vhi, (uhi - ulo) * 1e-11 + tol, (vhi - vlo) * 1e-11 + tol,
+                                 int(max_iter))
+
+    def _intersect_numpy(self, P, n, u0, v0, max_iter: int = 30, tol: float = 1e-13):
+        """Array (NumPy) version of :meth:`intersect`: all points iterate together."""
         u = np.clip(np.asarray(u0, float).copy(), *self.u_range)
         v = np.clip(np.asarray(v0, float).copy(), *self.v_range)
         S, Su, Sv = self.evaluate(u, v)
@@ -427,17 +630,35 @@ class PairGeometry:
         """Gear angle at which the smallest gap over ``pinion_teeth`` is zero (rigid TCA).
 
         Newton on the active minimum, φ2 ← φ2 − min_k(s_k/h_k); returns φ2 and the gaps there.
-        Raises ``RuntimeError`` when no node of any pair can touch."""
+        Between full evaluations only the pair holding the minimum is re-evaluated; the closures
+        of the others are carried linearly (a gear rotation δ lowers every closure by δ), and the
+        iteration stops only on a full evaluation of all pairs, so the result is that of the
+        plain Newton loop over all pairs. Raises ``RuntimeError`` when no node of any pair can
+        touch."""
+        teeth = list(pinion_teeth)
         phi2 = float(phi2_guess)
-        gear_teeth = {k: self.gear_tooth_for(k, phi1, phi2) for k in pinion_teeth}
+        gear_teeth = {k: self.gear_tooth_for(k, phi1, phi2) for k in teeth}
+        gaps = [self.pair_gap(k, phi1, phi2, gear_teeth[k]) for k in teeth]
+        clos = np.array([self._closure(g) for g in gaps])
+        full = True
         for _ in range(max_iter):
-            gaps = [self.pair_gap(k, phi1, phi2, gear_teeth[k]) for k in pinion_teeth]
-            step = min(self._closure(g) for g in gaps)
+            step = float(np.min(clos))
             if not np.isfinite(step):
                 raise RuntimeError(f"rigid contact at pinion angle {phi1:.6g} rad: no node of pinion "
-                                   f"teeth {list(pinion_teeth)} can touch the gear flank")
-            phi2 -= step
+                                   f"teeth {teeth} can touch the gear flank")
             hmax = max(float(np.max(np.abs(g.h))) for g in gaps)
-            if abs(step) * hmax < tol:
+            small = abs(step) * hmax < tol
+            phi2 -= step
+            if small and full:
                 return phi2, gaps
+            clos -= step
+            if small:  # converged on the active pair: confirm with all pairs at this angle
+                gaps = [self.pair_gap(k, phi1, phi2, gear_teeth[k]) for k in teeth]
+                clos = np.array([self._closure(g) for g in gaps])
+                full = True
+                continue
+            a = int(np.argmin(clos))
+            gaps[a] = self.pair_gap(teeth[a], phi1, phi2, gear_teeth[teeth[a]])
+            clos[a] = self._closure(gaps[a])
+            full = len(teeth) == 1
         raise RuntimeError(f"rigid contact at pinion angle {phi1:.6g} rad did not converge")

@@ -248,25 +248,34 @@ def plot_pressure(ds, load, positions=None):
 
 
 def plot_ced_check(ds):
-    """CED from the TE vs the node-based CED: cycle means over load and their discrepancy."""
+    """CED from the TE vs the CED from the contact displacements: cycle means over load and the
+    discrepancies (load-centre displacements with their two parts, and the patch average)."""
     fig, axes = plt.subplots(1, 2, figsize=(DOUBLE_COLUMN, 2.4))
     T = ds["load"].values
+    has_centre = "ced_contact" in ds
     axes[0].plot(T, ds["ced"].values.mean(1) * TO_MICROMETRE, "-o", ms=3, label="from TE, λ_g θ")
-    axes[0].plot(T, ds["ced_node"].values.mean(1) * TO_MICROMETRE, "-s", ms=3, label="node-based (work)")
-    axes[0].plot(T, ds["ced_node_peak"].values.mean(1) * TO_MICROMETRE, "-^", ms=3, label="node-based (peak)")
+    if has_centre:
+        axes[0].plot(T, ds["ced_contact"].values.mean(1) * TO_MICROMETRE, "-D", ms=3,
+                     label="displacement at load centres")
+    axes[0].plot(T, ds["ced_node"].values.mean(1) * TO_MICROMETRE, "-s", ms=3, label="patch average (work)")
     axes[0].set_xlabel("gear torque (N m)")
     axes[0].set_ylabel("mean CED (µm)")
-    axes[0].legend()
-    d = ds["ced_discrepancy"].values * 100
-    axes[1].fill_between(T, d.min(1), d.max(1), color=COLOURS[6], alpha=0.4, label="range over the cycle")
-    axes[1].plot(T, d.mean(1), "-o", ms=3, color=COLOURS[1], label="mean")
-    axes[1].plot(T, ds["ced_peak_discrepancy"].values.mean(1) * 100, "-^", ms=3, color=COLOURS[2],
-                 label="peak node, mean")
-    axes[1].plot(T, -ds["separation_share"].values.mean(1) * 100, "--", color="0.4", label="−σ (separations)")
+    axes[0].legend(fontsize="small")
+    if has_centre:
+        d = ds["ced_contact_discrepancy"].values * 100
+        axes[1].fill_between(T, d.min(1), d.max(1), color=COLOURS[6], alpha=0.4, label="range over the cycle")
+        axes[1].plot(T, d.mean(1), "-D", ms=3, color=COLOURS[1], label="load centres, mean")
+        axes[1].plot(T, ds["ced_separation_term"].values.mean(1) * 100, "--", color="0.3",
+                     label="part: separations at centres")
+        axes[1].plot(T, ds["ced_gap_term"].values.mean(1) * 100, ":", color="0.3",
+                     label="part: gaps at centres")
+    axes[1].plot(T, ds["ced_discrepancy"].values.mean(1) * 100, "-s", ms=3, color=COLOURS[2],
+                 label="patch average, mean")
     axes[1].axhspan(-2, 2, color="0.9", zorder=0)
     axes[1].set_xlabel("gear torque (N m)")
-    axes[1].set_ylabel("node vs TE CED (%)")
-    axes[1].legend()
+    axes[1].set_ylabel("vs TE CED (%)")
+    axes[1].legend(fontsize="x-small")
+    fig.tight_layout()
     return fig
 
 
@@ -285,4 +294,6 @@ def summary_table(ds) -> list[dict]:
             "ced_node_um": float(ds["ced_node"].values[il].mean() * TO_MICROMETRE),
             "edge": edge_note(ds, il),
         })
+        if "ced_contact_discrepancy" in ds:
+            rows[-1]["ced_contact_vs_te_pct"] = float(ds["ced_contact_discrepancy"].values[il].mean() * 100)
     return rows

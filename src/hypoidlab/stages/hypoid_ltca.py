@@ -23,10 +23,6 @@ REFERENCES = (
     "CUP 1985, sec. 3.2; Litvin F.L., Fuentes A., Gear Geometry and Applied Theory, 2nd ed., 2004"
 )
 
-#: the surfaces stage stops the pinion grid at this fraction of the depth to the face cone
-PINION_TOP_FRACTION = 0.97
-
-
 def add_arguments(parser):
     add_params_argument(parser, "hypoid.ltca")
     parser.add_argument("--case", required=True, help="hypoid case file (blank data)")
@@ -88,12 +84,17 @@ def boundary_from(surfaces_ds, pair, side: str):
 
     real = {}
     pre = f"pinion_{side}_"
+    if pre + "u_tip" not in surfaces_ds:
+        raise ArtefactError(f"surfaces artefact lacks '{pre}u_tip' (u of the pinion top-land edge, written "
+                            "by the surfaces stage): cannot tell whether the pinion grid reaches the tip; "
+                            "regenerate the surfaces artefact")
+    u_tip = float(surfaces_ds[pre + "u_tip"])
     u = surfaces_ds[pre + "u"].values
     v = surfaces_ds[pre + "v"].values
     clearance = pair.pinion.h_fm - pair.gear.h_am
     lift = float(surfaces_ds[pre + "root_lift"]) if pre + "root_lift" in surfaces_ds else clearance
     real["pinion_root"] = lift <= clearance + 1e-9
-    real["pinion_tip"] = float(u[-1]) >= PINION_TOP_FRACTION - 1e-9
+    real["pinion_tip"] = float(u[-1]) >= u_tip - 1e-9
     real["pinion_toe"] = float(v[0]) <= -pair.pinion.b_toe * (1 - 1e-6)
     real["pinion_heel"] = float(v[-1]) >= pair.pinion.b_heel * (1 - 1e-6)
     gv = surfaces_ds[f"gear_{side}_v"].values
@@ -144,10 +145,24 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
     emf = rr.emf[:, :, None]
     edge_share = (res.edge_force / emf).max(axis=1)
     p5 = ("load", "roll", "pair", "pinion_u", "pinion_v")
+    p3 = ("load", "roll", "pair")
     extra = {
         "theta": (("load", "roll"), rr.theta, "rad", "rigid approach of the LTCA as a gear angle"),
-        "ced_node": (("load", "roll"), res.ced_node, "m", "CED from the elastic displacements of the "
-                     "contact nodes, sum p_k w_k / emf (node-based definition)"),
+        "ced_contact": (("load", "roll"), res.ced_contact, "m", "CED from the elastic displacements of "
+                        "both members at the load centre of each pair, lambda_g sum_a (T_a/T) w_a/h_a"),
+        "ced_contact_discrepancy": (("load", "roll"), res.ced_contact_discrepancy, "1",
+                                    "(ced_contact - ced)/ced, displacement-based vs transmission-error CED"),
+        "ced_separation_term": (("load", "roll"), res.ced_separation_term, "1", "part of "
+                                "ced_contact_discrepancy from unloaded separations at the load centres, "
+                                "-sum_a (T_a/T) s_a/(h_a theta)"),
+        "ced_gap_term": (("load", "roll"), res.ced_gap_term, "1", "part of ced_contact_discrepancy from "
+                         "the loaded gaps at the load centres, sum_a (T_a/T) g_a/(h_a theta)"),
+        "centre_approach": (p3, np.nan_to_num(res.centre_approach), "m", "elastic approach of both members "
+                            "at each pair's load centre along its normal, w_a (0: pair not loaded)"),
+        "centre_separation": (p3, np.nan_to_num(res.centre_separation), "m", "unloaded separation at "
+                              "each pair's load centre, s_a (0: pair not loaded)"),
+        "ced_node": (("load", "roll"), res.ced_node, "m", "CED as the force-weighted elastic displacement "
+                     "of the loaded cells, sum p_k w_k / emf (patch average, diagnostic)"),
         "ced_discrepancy": (("load", "roll"), res.ced_discrepancy, "1",
                             "(ced_node - ced)/ced, node-based vs transmission-error CED"),
         "ced_node_peak": (("load", "roll"), res.ced_node_peak, "m", "CED at the deepest contact node, "
@@ -203,6 +218,7 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
         pair_order="pair 0 entered the mesh first", tooth_sense=int(model.sense),
         max_torque_residual=float(rr.torque_residual.max()), max_kkt_residual=float(rr.kkt_residual.max()),
         max_abs_ced_discrepancy=float(np.abs(res.ced_discrepancy).max()),
+        max_abs_ced_contact_discrepancy=float(np.abs(res.ced_contact_discrepancy).max()),
         cells_per_pair=int(model.geo.n_nodes), pairs=int(model.n_pairs), **fe,
         edges=",".join(EDGES), plane_axes="L (along the gear pitch generatrix, toward the heel), "
         "h (normal to it, toward the tip), from the calculation point",
@@ -267,7 +283,7 @@ def run(args):
     try:
         res = run_hypoid_ltca(model, np.sort(loads), params["n_roll"], boundary,
                               single_pair=params["single_pair"], kkt_tol=params["kkt_tolerance"],
-                              progress=prog)
+                              progress=prog, readout_order=params["contact_order"])
     except HypoidLTCAError as exc:
         raise ArtefactError(str(exc)) from exc
     ds = meshing_dataset(res, model, pair, blank, surfaces, params, fe)
