@@ -143,6 +143,42 @@ def test_mesh_stiffness_is_sum_over_pairs_and_alternates(pair):
     assert abs(km.mean() / iso6336.from_pair(pair).mesh - 1) < 0.15
 
 
+def test_disc_torsion_compliance_thin_ring_limit_and_magnitude(pair):
+    """c_t against the thin-ring limit (shear strain τ/G over a ring of radial thickness t: the
+    rotation is T t/(2π G b r³)) and against the Sainsot foundation compliance it is part of."""
+    t = pair.pinion
+    for eps in (1e-3, 1e-4):
+        ring = replace(t, bore_radius=t.rf / (1 + eps))
+        g_mod = t.E / (2 * (1 + t.nu))
+        thickness = t.rf - ring.bore_radius
+        expected = t.rb**2 * thickness / (2 * math.pi * g_mod * t.b * ring.bore_radius**3)
+        assert pe.disc_torsion_compliance(ring) == pytest.approx(expected, rel=3 * eps)
+    # a smaller bore twists more (the shear stress grows as 1/r²); the twist is a fraction of the
+    # whole foundation compliance
+    small_bore = replace(t, bore_radius=0.5 * t.bore_radius)
+    assert pe.disc_torsion_compliance(small_bore) > pe.disc_torsion_compliance(t)
+    xi_c = t.rb * math.tan(pair.alpha_w)
+    found = float(pe.tooth_compliances(t, np.array([xi_c]))["foundation"][0])
+    assert 0.05 < pe.disc_torsion_compliance(t) / found < 0.6
+
+
+def test_mesh_stiffness_with_shared_disc_twist(pair):
+    period = 2 * math.pi / 25
+    roll = np.arange(120) * period / 120
+    xi, inside = pe.contact_positions(pair, roll, 3)
+    km, kp = pe.mesh_stiffness(pair, xi, inside)
+    kc = pe.mesh_stiffness_shared_disc(pair, xi, inside)
+    n = inside.sum(axis=1)
+    assert np.allclose(kc[n == 1], km[n == 1], rtol=1e-12)
+    # two pairs: closed form of the 2×2 compliance, 1ᵀC⁻¹1 = (a + b − 2c)/(ab − c²)
+    c = pe.disc_torsion_compliance(pair.pinion) + pe.disc_torsion_compliance(pair.gear)
+    j = np.flatnonzero(n == 2)
+    k2 = np.sort(kp[j], axis=1)[:, -2:]
+    a, b = 1 / k2[:, 0], 1 / k2[:, 1]
+    assert np.allclose(kc[j], (a + b - 2 * c) / (a * b - c**2), rtol=1e-12)
+    assert np.all(kc[j] < km[j])
+
+
 def test_bad_tooth_data_is_refused():
     with pytest.raises(ConfigError, match="bore_radius"):
         tooth(25, bore=0.05)
@@ -299,6 +335,12 @@ def test_verify_on_synthetic_meshing(pair):
                  "passed_alternation", "passed_convergence"):
         assert int(ds[flag]) == 1, flag
     assert "FE vs PEM" in sv.table(ds)
+    # diagnostics: superposed FE pairs 5 % above the PEM, per pair too, no coupling (tvms = Σ pairs)
+    assert float(ds["mesh_difference_pem_independent_pairs"]) == pytest.approx(0.05, rel=1e-9)
+    assert float(ds["pair_difference_pem"]) == pytest.approx(0.05, rel=1e-9)
+    assert float(ds["double_contact_coupling"]) == pytest.approx(0.0, abs=1e-12)
+    assert np.allclose(ds["fe_mesh_by_count"].values, 1.05 * ds["pem_mesh_by_count"].values, rtol=1e-12)
+    assert float(ds["pem_mean_mesh_stiffness_shared_disc"]) < float(ds["pem_mean_mesh_stiffness"])
     # a contact pattern shifted by 5 % of the mesh period and a 20 % too stiff FE are caught
     bad, _, _ = _synthetic_meshing(pair, roll, scale=1.2, shift=0.05 * period)
     ds_bad = sv.verify(pair, bad, refined, params)
@@ -386,6 +428,10 @@ def test_stage_cli_and_figures_on_synthetic_artefacts(tmp_path):
     assert float(ver["mesh_difference_pem"]) == pytest.approx(-0.03, rel=1e-6)
     assert float(ver["convergence_difference"]) == pytest.approx(-0.01, rel=1e-6)
     assert all(row[3] for row in splot.acceptance_table(ver))
+    diagnosis = dict(splot.diagnosis_table(ver))
+    assert len(diagnosis) == 6
+    assert diagnosis["FE single pairs added vs potential energy, mean mesh (rel.)"] == pytest.approx(
+        float(ver["mesh_difference_pem_independent_pairs"]), rel=1e-12)
     mesh = read_artefact(tmp_path / "meshing.nc")
     for name, fig in (("spur_stiffness", splot.stiffness_figure(ver)),
                       ("spur_meshing_force", splot.meshing_force_figure(mesh, gds))):

@@ -129,6 +129,9 @@ def stiffness_figure(ver, n_cycles: int | None = None):
         return np.tile(np.asarray(ver[name].values, float), n_cycles) * TO_MN_PER_M
 
     ax2.plot(rr, tile("fe_mesh_stiffness"), "o-", ms=2.5, color="C0", label="FE-LTCA")
+    if "fe_independent_pairs_stiffness" in ver:  # artefacts before the coupling diagnosis lack it
+        ax2.plot(rr, tile("fe_independent_pairs_stiffness"), ":", color="C0",
+                 label="FE single pairs added")
     ax2.plot(rr, tile("pem_mesh_stiffness"), "-", color="C2", label="potential energy")
     ax2.plot(rr, tile("ky_mesh_stiffness"), "--", color="C1", label="Kuang & Yang")
     ax2.axhline(float(ver["iso_mesh_stiffness"]) * TO_MN_PER_M, color="C5", ls=":",
@@ -136,10 +139,29 @@ def stiffness_figure(ver, n_cycles: int | None = None):
     ax2.set_xlabel(f"pinion roll angle φ₁ − φ₁,₀ (°), φ₁,₀ = {r0 * TO_DEGREE:.2f}°")
     ax2.set_ylabel("mesh stiffness (MN/m)")
     ax2.set_title(f"(b) mesh, gear torque {float(ver['torque']):.0f} N m")
-    handles = ax1.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0][-1:]
-    labels = ax1.get_legend_handles_labels()[1] + ax2.get_legend_handles_labels()[1][-1:]
-    fig.legend(handles, labels, loc="outside lower center", ncol=5)
+    h2, l2 = ax2.get_legend_handles_labels()
+    extra = [i for i, lab in enumerate(l2) if lab.startswith("FE single") or lab.startswith("ISO")]
+    handles = ax1.get_legend_handles_labels()[0] + [h2[i] for i in extra]
+    labels = ax1.get_legend_handles_labels()[1] + [l2[i] for i in extra]
+    fig.legend(handles, labels, loc="outside lower center", ncol=6)
     return fig
+
+
+def diagnosis_table(ver) -> list[tuple[str, float]]:
+    """(quantity, value) rows explaining the potential-energy comparison (docs/verification_spur.md);
+    empty for an artefact written before these variables existed."""
+    rows = [
+        ("FE single pair vs potential energy on the path, mean (rel.)", "pair_difference_pem", 1.0),
+        ("FE single pairs added vs potential energy, mean mesh (rel.)",
+         "mesh_difference_pem_independent_pairs", 1.0),
+        ("FE double contact vs its single pairs added (rel.)", "double_contact_coupling", 1.0),
+        ("FE vs potential energy with shared disc twist, mean mesh (rel.)",
+         "mesh_difference_pem_shared_disc", 1.0),
+        ("mean FE single pairs added (MN/m)", "fe_independent_pairs_mean", TO_MN_PER_M),
+        ("mean potential energy with shared disc twist (MN/m)", "pem_mean_mesh_stiffness_shared_disc",
+         TO_MN_PER_M),
+    ]
+    return [(label, float(ver[name]) * scale) for label, name, scale in rows if name in ver]
 
 
 def acceptance_table(ver) -> list[tuple[str, float, float, bool]]:

@@ -1,7 +1,8 @@
 """Independent analytical mesh-stiffness references for the spur verification.
 
 * :mod:`.potential_energy` — potential-energy method with the fillet-foundation term of
-  Sainsot et al. (2004);
+  Sainsot et al. (2004) (independent pairs added; plus a diagnostic estimate with the disc twist
+  shared by the loaded teeth);
 * :mod:`.iso6336` — ISO 6336-1:2019 single stiffness c′ and mesh stiffness c_γα;
 * :mod:`.kuang_yang` — the empirical tooth stiffness of Kuang & Yang (1992).
 

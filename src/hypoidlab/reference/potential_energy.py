@@ -72,6 +72,13 @@ the tooth foot at the generating (reference) circle, so θ_f = (π m − e_flat)
 Hertzian contact (Yang & Lin 1987), constant along the path, line contact of width b:
 
     k_h = π b E* / 2,   1/E* = (1 − ν_1²)/E_1 + (1 − ν_2²)/E_2   (= π E b / (4 (1 − ν²)) for equal materials)
+
+Mesh stiffness: the sum of the single-pair stiffnesses of the pairs in contact (each pair with its
+own foundation, i.e. independent pairs; :func:`mesh_stiffness`). This is the classical model the
+spur acceptance uses. It ignores that a load on one tooth also deflects its loaded neighbour
+through the shared body. :func:`mesh_stiffness_shared_disc` is a diagnostic estimate (not a
+published model, not used for acceptance) of the part of that coupling that follows from the
+torsion of the solid disc between bore and root circle alone (:func:`disc_torsion_compliance`).
 """
 
 from __future__ import annotations
@@ -387,3 +394,49 @@ def mesh_stiffness(pair: PairData, xi, in_contact, *, plane_strain: bool = False
         xi_c = np.clip(xi[mask], pair.xi_start, pair.xi_end)
         k_pairs[mask] = single_pair_stiffness(pair, xi_c, plane_strain=plane_strain)
     return k_pairs.sum(axis=-1), k_pairs
+
+
+def disc_torsion_compliance(tooth: ToothData) -> float:
+    """Line-of-action compliance (m/N) of the twist of the solid disc between bore and root circle.
+
+    Plane stress in an annulus r_int ≤ r ≤ r_f of width b transmitting the torque T = F r_b (stress
+    function φ = Cθ of the plane problem in polar coordinates, Timoshenko & Goodier, Theory of
+    Elasticity, 3rd ed. 1970, ch. 4): τ_rθ = T/(2π b r²), the only stress. With γ_rθ = r dω/dr =
+    τ_rθ/G and the bore fixed, the root circle turns by ω = T (1/r_int² − 1/r_f²)/(4π G b), so the
+    rigid-body displacement of every tooth along the line of action is r_b ω per unit F:
+
+        c_t = r_b² (1/r_int² − 1/r_f²) / (4π G b),   G = E/(2(1 + ν)).
+
+    Every tooth of the member moves by this amount whichever tooth carries the load, so it is a
+    lower bound of the tooth-to-tooth coupling compliance (the local rim deformation comes on top).
+    """
+    g_mod = tooth.E / (2 * (1 + tooth.nu))
+    return tooth.rb**2 * (1 / tooth.bore_radius**2 - 1 / tooth.rf**2) / (4 * math.pi * g_mod * tooth.b)
+
+
+def mesh_stiffness_shared_disc(pair: PairData, xi, in_contact, *, plane_strain: bool = False):
+    """Mesh stiffness (N/m) with the disc twist of each member shared by its loaded teeth (estimate).
+
+    Diagnostic of the coupling the classical sum of :func:`mesh_stiffness` leaves out (not a
+    published model, not an acceptance reference). The pair compliances 1/k_j of
+    :func:`single_pair_stiffness` are kept on the diagonal (the Sainsot foundation of a loaded
+    tooth already contains the twist of its body); between two loaded pairs the compliance is
+    c_t,pinion + c_t,gear (:func:`disc_torsion_compliance`), because the load on either pair turns
+    both discs. With a common line-of-action displacement δ of all loaded pairs, F = 1ᵀ C⁻¹ 1 δ:
+
+        k_mesh = 1ᵀ C⁻¹ 1,   C_jj = 1/k_j,   C_jl = c_t,pinion + c_t,gear (j ≠ l).
+
+    Arguments as :func:`mesh_stiffness`; single contact gives the single-pair stiffness.
+    """
+    _, k_pairs = mesh_stiffness(pair, xi, in_contact, plane_strain=plane_strain)
+    mask = np.asarray(in_contact, dtype=bool)
+    shared = disc_torsion_compliance(pair.pinion) + disc_torsion_compliance(pair.gear)
+    out = np.zeros(k_pairs.shape[:-1])
+    for idx in np.ndindex(out.shape):
+        k = k_pairs[idx][mask[idx]]
+        if k.size == 0:
+            continue
+        comp = np.full((k.size, k.size), shared)
+        np.fill_diagonal(comp, 1.0 / k)
+        out[idx] = float(np.linalg.solve(comp, np.ones(k.size)).sum())
+    return out

@@ -277,6 +277,7 @@ def verify(pair, mesh, refined, params: dict):
         ky_pair[on_path] = ky.pair_stiffness(data, xi_fe[on_path])
     xi_th, in_th = theoretical_contacts(base_xi, data.xi_start, data.xi_end, data.base_pitch)
     pem_mesh, _ = pe.mesh_stiffness(data, xi_th, in_th, plane_strain=ps)
+    pem_disc = pe.mesh_stiffness_shared_disc(data, xi_th, in_th, plane_strain=ps)
     ky_mesh, _ = ky.mesh_stiffness(data, xi_th, in_th)
     n_th = in_th.sum(axis=1)
     iso = iso6336.from_pair(data)
@@ -315,6 +316,23 @@ def verify(pair, mesh, refined, params: dict):
     errs = errs_by_load[il_alt]
     alt_err = float(max(errs["in"].max(), errs["out"].max()))
     alt_by_load = np.array([max(e["in"].max(), e["out"].max()) for e in errs_by_load])
+    # diagnosis of the PEM comparison (docs/verification_spur.md): the FE counterpart of the PEM
+    # superposition (sum of the FE single-pair stiffnesses of the loaded pairs, each pair solved
+    # alone, so no load on a neighbouring tooth), the reduction of the FE double-contact stiffness
+    # against that sum (tooth-to-tooth coupling through the bodies), and means split by the
+    # number of pairs in contact from the contact ratio
+    fe_indep = np.where(in_fe & np.isfinite(fe_pair), fe_pair, 0.0).sum(axis=1)
+    indep_mean = float(fe_indep.mean())
+    d_indep = relative_difference(indep_mean, pem_mean)
+    double = (n_fe >= 2) & (n_th >= 2)  # inside the geometric double contact, both pairs loaded
+    coupling = (relative_difference(tvms[double].mean(), fe_indep[double].mean())
+                if double.any() and fe_indep[double].mean() > 0 else float("nan"))
+    d_pair = relative_difference(fe_pair[sel].mean(), pem_pair[sel].mean()) if sel.sum() else float("nan")
+    counts = np.array([1, 2])
+
+    def by_count(curve, n_of_roll):
+        return np.array([float(curve[n_of_roll == n].mean()) if np.any(n_of_roll == n) else np.nan
+                         for n in counts])
     ref_mean = float(np.asarray(refined["tvms"].values[il_ref], float).mean())
     conv = relative_difference(ref_mean, fe_mean)
     resolution = 1.0 / roll.size
@@ -359,6 +377,38 @@ def verify(pair, mesh, refined, params: dict):
                                         "mean Kuang & Yang mesh stiffness"),
             "mesh_difference_pem": v(d_pem, (), "1", "mean FE mesh stiffness / potential energy - 1"),
             "mesh_difference_iso": v(d_iso, (), "1", "mean FE mesh stiffness / ISO c_gamma_alpha b - 1"),
+            "fe_independent_pairs_stiffness": v(fe_indep, ("roll",), "N m-1",
+                                                "sum of the FE single-pair stiffnesses of the loaded "
+                                                "pairs (FE counterpart of the PEM superposition)"),
+            "pem_mesh_stiffness_shared_disc": v(pem_disc, ("roll",), "N m-1",
+                                                "potential energy mesh stiffness with the disc twist "
+                                                "shared by the loaded teeth (diagnostic estimate)"),
+            "pem_mean_mesh_stiffness_shared_disc": v(float(pem_disc.mean()), (), "N m-1",
+                                                     "mean of pem_mesh_stiffness_shared_disc"),
+            "mesh_difference_pem_shared_disc": v(relative_difference(fe_mean, pem_disc.mean()), (), "1",
+                                                 "mean FE mesh stiffness / mean PEM with shared disc "
+                                                 "twist - 1 (diagnostic, no limit)"),
+            "disc_torsion_compliance": v(np.array([pe.disc_torsion_compliance(data.pinion),
+                                                   pe.disc_torsion_compliance(data.gear)]),
+                                         ("member",), "m N-1",
+                                         "line-of-action compliance of the disc twist, pinion and gear"),
+            "fe_independent_pairs_mean": v(indep_mean, (), "N m-1",
+                                           "mean of fe_independent_pairs_stiffness"),
+            "mesh_difference_pem_independent_pairs": v(d_indep, (), "1", "mean FE sum of single-pair "
+                                                       "stiffnesses / mean potential energy mesh - 1"),
+            "double_contact_coupling": v(coupling, (), "1", "mean FE mesh stiffness / mean FE sum of "
+                                         "single-pair stiffnesses - 1, where the contact ratio and "
+                                         "the FE both give two loaded pairs"),
+            "pair_difference_pem": v(d_pair, (), "1", "mean FE single-pair stiffness / potential "
+                                     "energy single pair - 1, same points on the path"),
+            "fe_mesh_by_count": v(by_count(tvms, n_th), ("pairs_in_contact",), "N m-1",
+                                  "mean FE mesh stiffness where the contact ratio gives 1 or 2 pairs"),
+            "pem_mesh_by_count": v(by_count(pem_mesh, n_th), ("pairs_in_contact",), "N m-1",
+                                   "mean potential energy mesh stiffness where the contact ratio "
+                                   "gives 1 or 2 pairs"),
+            "fe_independent_pairs_by_count": v(by_count(fe_indep, n_th), ("pairs_in_contact",), "N m-1",
+                                               "mean fe_independent_pairs_stiffness where the contact "
+                                               "ratio gives 1 or 2 pairs"),
             "ky_correlation": v(corr, (), "1", "correlation of FE and Kuang & Yang single-pair stiffness"),
             "ky_mean_difference": v(d_ky, (), "1", "mean FE single-pair stiffness / Kuang & Yang - 1"),
             "alternation_error_in": v(float(errs["in"].max()), (), "1",
@@ -387,7 +437,10 @@ def verify(pair, mesh, refined, params: dict):
         },
         coords={"roll": v(roll, ("roll",), "rad", "pinion roll angle (as in the meshing artefact)"),
                 "pair": v(np.arange(fe_pair.shape[1], dtype=np.int32), ("pair",), "1", "tracked pair"),
-                "load": v(loads, ("load",), "N m", "gear (output) torque of the meshing artefact")},
+                "load": v(loads, ("load",), "N m", "gear (output) torque of the meshing artefact"),
+                "member": v(np.array(["pinion", "gear"]), ("member",), "1", "gear pair member"),
+                "pairs_in_contact": v(counts.astype(np.int32), ("pairs_in_contact",), "1",
+                                      "number of pairs in contact from the contact ratio")},
     )
     for name in ("bending", "shear", "axial", "foundation"):
         for tag in ("pinion", "gear"):
@@ -410,6 +463,10 @@ ROWS = [
     ("ISO c' b", "iso_single_stiffness", 1e-6, "MN/m", None),
     ("FE vs PEM mesh (rel.)", "mesh_difference_pem", 1.0, "1", "passed_mesh_pem"),
     ("FE vs ISO mesh (rel.)", "mesh_difference_iso", 1.0, "1", "passed_mesh_iso"),
+    ("FE sum of single pairs vs PEM (rel.)", "mesh_difference_pem_independent_pairs", 1.0, "1", None),
+    ("FE single pair vs PEM on path (rel.)", "pair_difference_pem", 1.0, "1", None),
+    ("FE double contact / sum of pairs - 1", "double_contact_coupling", 1.0, "1", None),
+    ("FE vs PEM with shared disc twist", "mesh_difference_pem_shared_disc", 1.0, "1", None),
     ("FE vs KY single pair corr.", "ky_correlation", 1.0, "1", "passed_ky_correlation"),
     ("FE vs KY single pair mean (rel.)", "ky_mean_difference", 1.0, "1", "passed_ky_mean"),
     ("alternation error / period", "alternation_error", 1.0, "1", "passed_alternation"),
