@@ -4,12 +4,17 @@ Each module in :mod:`hypoidlab.stages` is a subcommand (``spur_ltca`` → ``spur
 module provides ``add_arguments(parser)`` and ``run(args)``; its docstring's first line is the
 help text. Stages read their config section as JSON (``--params``), their inputs as artefact paths,
 and write one artefact with :func:`hypoidlab.io.write_artefact`.
+
+Only the module of the stage being run is imported (the others' help lines are read from their
+docstrings), so a stage job does not pay for the imports of every other stage.
 """
 
 from __future__ import annotations
 
 import argparse
+import ast
 import importlib
+import importlib.util
 import pkgutil
 import sys
 
@@ -26,7 +31,15 @@ def _stage_modules() -> dict[str, str]:
     }
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _docstring(modname: str) -> str:
+    """The module docstring of a stage, read from its source without importing it."""
+    origin = importlib.util.find_spec(modname).origin
+    with open(origin, encoding="utf-8") as fh:
+        return ast.get_docstring(ast.parse(fh.read())) or ""
+
+
+def build_parser(stage: str | None = None) -> argparse.ArgumentParser:
+    """The CLI parser; with ``stage`` given only that stage's module is imported and wired."""
     parser = argparse.ArgumentParser(
         prog="hypoidlab",
         description="Hypoid gear LTCA and dynamics study: one subcommand per workflow stage.",
@@ -34,17 +47,20 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"hypoidlab {__version__}")
     sub = parser.add_subparsers(dest="stage", metavar="STAGE", required=True)
     for name, modname in _stage_modules().items():
-        module = importlib.import_module(modname)
-        doc = (module.__doc__ or name).strip().splitlines()[0]
-        p = sub.add_parser(name, help=doc, description=module.__doc__,
+        doc = _docstring(modname)
+        p = sub.add_parser(name, help=(doc or name).strip().splitlines()[0], description=doc,
                            formatter_class=argparse.RawDescriptionHelpFormatter)
-        module.add_arguments(p)
-        p.set_defaults(_run=module.run)
+        if stage is None or name == stage:
+            module = importlib.import_module(modname)
+            module.add_arguments(p)
+            p.set_defaults(_run=module.run)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    stage = next((a for a in argv if not a.startswith("-")), None)
+    args = build_parser(stage if stage in _stage_modules() else None).parse_args(argv)
     try:
         args._run(args)
     except (ConfigError, ArtefactError) as exc:
