@@ -13,7 +13,8 @@ validate(config, "config/schema/config.schema.yaml")
 for section, name in [(("spur", "geometry"), "spur_geometry"), (("spur", "fe"), "spur_fe"),
                       (("spur", "ltca"), "spur_ltca"), (("spur", "verify"), "spur_verify"),
                       (("hypoid", "geometry"), "hypoid_geometry"), (("hypoid", "fe"), "hypoid_fe"),
-                      (("hypoid", "ltca"), "hypoid_ltca"), (("fourier",), "fourier"),
+                      (("hypoid", "ltca"), "hypoid_ltca"), (("hypoid", "verify"), "hypoid_verify"),
+                      (("fourier",), "fourier"),
                       (("dynamics",), "dynamics")]:
     node = config
     for key in section:
@@ -31,6 +32,7 @@ include: "workflow/rules/blank.smk"
 include: "workflow/rules/geometry.smk"
 include: "workflow/rules/hypoid_compliance.smk"
 include: "workflow/rules/hypoid_ltca.smk"
+include: "workflow/rules/hypoid_verify.smk"
 include: "workflow/rules/fourier.smk"
 include: "workflow/rules/dynamics.smk"
 
@@ -42,6 +44,7 @@ rule all:
         HYPOID_GEOMETRY_TARGETS,
         HYPOID_COMPLIANCE_TARGETS,
         HYPOID_LTCA_TARGETS,
+        HYPOID_VERIFY_TARGETS,
         FOURIER_TARGETS,
         DYNAMICS_TARGETS,
     default_target: True

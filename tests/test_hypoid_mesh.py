@@ -10,6 +10,7 @@ foundation; the stage writes a complete artefact.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -21,6 +22,7 @@ from hypoidlab.contact.hypoid_mesh import (
     flank_operator,
     hypoid_compliance,
     hypoid_sector,
+    reciprocity_measures,
 )
 from hypoidlab.reference.potential_energy import SAINSOT_COEFFICIENTS
 
@@ -102,9 +104,45 @@ def test_maxwell_reciprocity(skew_member):
     a_s, a_z = bc.patch
     L0, _ = flank_operator(sector, model, drive, 0, a_s, a_z, 6)
     L1, _ = flank_operator(sector, model, drive, 1, a_s, a_z, 6)
-    C10 = L0.T @ model.solve(L1)
+    C10 = L0.T @ model.solve(L1.toarray())
     C01 = bc.block(1)
     assert np.abs(C10 - C01.T).max() <= 0.01 * np.abs(C01).max()
+    # the numbers the verification stage reports: the FE centre block is symmetric to round-off;
+    # on a sector with clamped cuts, C[+o] and C[-o]^T differ (the cuts break the rotational
+    # symmetry of the loaded pair), increasingly with the offset, as the cut comes closer
+    rec = reciprocity_measures(bc.matrix, bc.offsets, bc.halfspace)
+    assert rec["centre_asymmetry"] < 1e-12
+    assert list(rec["offset"]) == [1, 2]
+    assert np.all(rec["cross_tooth_mismatch"] > 1e-3)
+    assert rec["cross_tooth_mismatch"][1] > rec["cross_tooth_mismatch"][0]
+    assert np.all(rec["cross_tooth_mismatch_rms"] <= rec["cross_tooth_mismatch"] * np.sqrt(drive.u.size
+                                                                                            * drive.v.size))
+
+
+def test_reciprocity_measures_on_known_blocks():
+    """The measures of constructed blocks: a known skew part of the centre block and a known
+    mismatch between C[+1] and C[-1]^T are found exactly; the half space is added back."""
+    rng = np.random.default_rng(3)
+    n = 6
+    a = rng.normal(size=(n, n))
+    sym = a + a.T + 4 * n * np.eye(n)
+    skew = np.zeros((n, n))
+    skew[1, 4], skew[4, 1] = 0.05, -0.05
+    b = rng.normal(size=(n, n))
+    b_minus = b.T.copy()
+    b_minus[2, 3] += 0.2  # C[-1]^T[3, 2] differs from C[+1][3, 2] by 0.2
+    hs = np.full((n, n), 0.5)
+    blocks = np.stack([b_minus, sym - hs + skew, b])
+    rec = reciprocity_measures(blocks, [-1, 0, 1], hs)
+    assert rec["centre_asymmetry"] == pytest.approx(0.1 / np.abs(sym + skew).max(), rel=1e-12)
+    assert rec["cross_tooth_mismatch"][0] == pytest.approx(0.2 / np.abs(b).max(), rel=1e-12)
+    assert rec["cross_tooth_mismatch_rms"][0] == pytest.approx(0.2 / np.linalg.norm(b), rel=1e-12)
+    sym_only = reciprocity_measures(np.stack([b.T, sym, b]), [-1, 0, 1])
+    assert sym_only["centre_asymmetry"] == 0.0 and sym_only["cross_tooth_mismatch"][0] == 0.0
+    with pytest.raises(ValueError, match="centre block"):
+        reciprocity_measures(blocks[:2], [-1, 1])
+    with pytest.raises(ValueError, match="one block per"):
+        reciprocity_measures(blocks, [-1, 0])
 
 
 def test_neighbour_blocks_decay(skew_member):
@@ -192,6 +230,33 @@ def test_stage_writes_complete_artefact(tmp_path):
            str(tmp_path / "x.nc")]
     assert main(bad) == 2
     assert not (tmp_path / "x.nc").exists()
+    # the verification stage on these artefacts (the ring as the "pinion", the coast-loaded ring
+    # as the "gear", each as its own refined level) and two synthetic meshing artefacts whose
+    # TVMS at 2000 N m differ by a known factor
+    roll = np.linspace(0, 1, 8, endpoint=False)
+    tvms = 7e8 * (1 + 0.1 * np.cos(2 * np.pi * roll))
+    for name, f in (("base", 1.0), ("refined", 0.98), ("far", 0.95)):
+        xr.Dataset({"tvms": (("load", "roll"), np.stack([0.5 * tvms, f * tvms]), {"units": "N m-1"})},
+                   coords={"load": [1000.0, 2000.0], "roll": roll}).to_netcdf(tmp_path / f"m_{name}.nc")
+    ver = ["hypoid-verify", "--params", '{"load": 2000}', "--compliance-pinion", str(out),
+           "--compliance-pinion-refined", str(out), "--compliance-gear", str(out_c),
+           "--compliance-gear-refined", str(out_c), "--meshing", str(tmp_path / "m_base.nc")]
+    assert main([*ver, "--meshing-refined", str(tmp_path / "m_refined.nc"),
+                 "--out", str(tmp_path / "v.nc")]) == 0
+    v = read_artefact(tmp_path / "v.nc", kind="hypoid_verification")
+    assert float(v["tvms_mean_change"]) == pytest.approx(-0.02, rel=1e-9)
+    assert float(v["tvms_max"].sel(level="base")) == pytest.approx(7.7e8, rel=1e-9)
+    assert int(v["passed_tvms_convergence"]) == 1 and list(v["passed_reciprocity"].values) == [1, 1]
+    rec = reciprocity_measures(ds["bulk_compliance"].values, ds["offset"].values,
+                               ds["halfspace_compliance"].values)
+    assert float(v["centre_asymmetry"].sel(member="pinion", level="base")) == rec["centre_asymmetry"]
+    np.testing.assert_array_equal(v["cross_tooth_mismatch"].sel(member="pinion", level="refined").values,
+                                  rec["cross_tooth_mismatch"])
+    assert int(v["fe_dof"].sel(member="gear", level="refined")) == int(dc["fe_dof"])
+    assert main([*ver, "--meshing-refined", str(tmp_path / "m_far.nc"), "--out", str(tmp_path / "w.nc")]) == 0
+    assert int(read_artefact(tmp_path / "w.nc")["passed_tvms_convergence"]) == 0
+    assert main([*ver, "--meshing-refined", str(tmp_path / "m_far.nc"), "--params", '{"load": 1500}',
+                 "--out", str(tmp_path / "y.nc")]) == 2  # no load case at 1500 N m
 
 
 @pytest.mark.parametrize("drive_side", [1, -1])
@@ -216,7 +281,6 @@ def test_narrower_coast_grid_is_continued_along_the_face():
     """A coast grid covering only 80 % of the face width (same surface) gives the same mesh volume."""
     sb = SyntheticBevel(twist=3.0)
     drive, _ = sb.flanks(7, 9)
-    from dataclasses import replace
 
     coast = replace(sb, b=0.8 * sb.b).flank(-1, 7, 7, name="coast")
     sup = _support(sb)
@@ -238,3 +302,18 @@ def test_full_ring_is_closed_and_has_the_volume_of_revolution():
                               spec=spec, max_offset=1, intorder=6)
     assert list(bc.offsets) == [-1, 0, 1]
     np.testing.assert_allclose(bc.block(1), bc.block(-1).T, rtol=0, atol=1e-6 * np.abs(bc.block(1)).max())
+    rec = reciprocity_measures(bc.matrix, bc.offsets, bc.halfspace)
+    assert rec["centre_asymmetry"] < 1e-12 and rec["cross_tooth_mismatch"][0] < 1e-9
+    # the two-level full-ring correction with the coarse level = the fine mesh gives the ring back
+    # exactly (sector + ring − sector), and without it the clamped sector is stiffer than the ring
+    kw = dict(z_teeth=sb.z, support=sup, E=E, nu=NU, module=0.004, max_offset=1, intorder=6)
+    five = replace(spec, n_teeth=5)
+    plain, _ = hypoid_compliance(drive, coast, spec=five, **kw)
+    corr, sec = hypoid_compliance(drive, coast, spec=five, full_ring_correction=1.0, **kw)
+    np.testing.assert_allclose(corr.matrix, bc.matrix, rtol=0, atol=1e-9 * np.abs(bc.matrix).max())
+    np.testing.assert_allclose(sec.correction, bc.matrix - plain.matrix, rtol=0,
+                               atol=1e-9 * np.abs(bc.matrix).max())
+    for o in (-1, 0, 1):
+        assert np.abs(plain.block(o)).mean() < np.abs(bc.block(o)).mean()
+    with pytest.raises(ValueError, match="full_ring_correction"):
+        hypoid_compliance(drive, coast, spec=five, full_ring_correction=1.5, **kw)

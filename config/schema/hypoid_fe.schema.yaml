@@ -115,6 +115,16 @@ properties:
     description: >
       clamp the two sector cut faces (through the tooth-space centres) besides the support
       surface; true as in the spur sector model
+  full_ring_correction:
+    type: number
+    minimum: 0
+    maximum: 1
+    default: 0.5
+    description: >
+      sector models only (a member with full_ring false): 0 = none; > 0 = add the two-level
+      correction C_ring,coarse − C_sector,coarse of the clamped cut faces, both meshed with every
+      element count of 'mesh' times refinement times this factor (dimensionless), as the spur
+      model's full_gear_correction (docs/compliance_hypoid.md)
   quadrature_order:
     type: integer
     minimum: 2

@@ -53,9 +53,10 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
+import scipy.sparse as sp
 from scipy.interpolate import RectBivariateSpline
 from skfem import ElementHex2, MeshHex1, MeshHex2
 from skfem.assembly import Dofs
@@ -383,6 +384,7 @@ class HypoidSector:
     timing: dict
     origin: np.ndarray  # body-frame position (m) of the mesh coordinate origin
     model: ElasticModel | None = None  # set by :func:`hypoid_compliance`
+    correction: np.ndarray | None = None  # full-ring correction added by :func:`hypoid_compliance`
 
     @property
     def mesh(self) -> MeshHex2:
@@ -591,20 +593,33 @@ def _edge_clip(surface: np.ndarray, p: np.ndarray, es: np.ndarray, et: np.ndarra
 
 def flank_operator(sector: HypoidSector, model: ElasticModel, grid, tooth: int, a_s: float,
                    a_z: float, intorder: int = 8):
-    """Load/readout operator L (ndof, N) of the patches of ``grid`` (drive flank of tooth 0) moved
-    to ``tooth``: column j = consistent nodal load of a uniform traction of total 1 N along −n_j
-    over patch j (same convention as :func:`hypoidlab.contact.fe.flank_operator`).
+    """Load/readout operator L (ndof, N, sparse CSR) of the patches of ``grid`` (drive flank of
+    tooth 0) moved to ``tooth``: column j = consistent nodal load of a uniform traction of total
+    1 N along −n_j over patch j (same convention as :func:`hypoidlab.contact.fe.flank_operator`).
 
     Also returns the clipped patch rectangles (s_lo, s_hi, t_lo, t_hi) in the node tangent planes.
     """
     facets = sector.drive_facets(tooth)
+    # The inverse isoparametric map of the facet quadrature (Newton, absolute tolerance on the
+    # reference coordinates summed over a facet's points) needs coordinates that are small against
+    # the element size: the quadrature of tooth o runs on a copy of the mesh translated to the
+    # centre of that tooth (same topology and DOF numbers; weights and shape values are
+    # translation invariant).
+    shift = np.zeros(3)
+    qmodel = model
+    if tooth:
+        block = sector.blocks[1 + sector.teeth.index(tooth)]
+        shift = block.points.reshape(-1, 3).mean(axis=0) - sector.origin
+        mesh = sector.mesh
+        moved = MeshHex2(np.ascontiguousarray(mesh.doflocs - shift[:, None]), mesh.t)
+        qmodel = replace(model, hexmesh=replace(model.hexmesh, mesh=moved))
     try:
-        S, xq, dxq = facet_quadrature(model, facets, intorder)
+        S, xq, dxq = facet_quadrature(qmodel, facets, intorder)
     except Exception as exc:  # skfem's inverse isoparametric map (Newton) on curved facets
         raise ValueError(f"hypoid compliance: facet quadrature of order {intorder} failed on the "
                          f"flank of tooth {tooth} ({exc}); refine the mesh along the face so that a "
                          "lower order suffices") from exc
-    xq = xq + sector.origin  # mesh coordinates → body frame
+    xq = xq + shift + sector.origin  # mesh coordinates → body frame
     ang = 2 * math.pi * tooth / sector.z_teeth
     g = grid.rotated(ang) if tooth else grid
     pos = np.asarray(g.position, float).reshape(-1, 3)
@@ -620,8 +635,8 @@ def flank_operator(sector: HypoidSector, model: ElasticModel, grid, tooth: int, 
         raise ValueError("hypoid compliance: a flank patch holds no quadrature point; increase the "
                          "patch size or refine the mesh")
     W = inside / area[None]
-    L = sum(S[k] @ (W * (-n[:, k])[None]) for k in range(3))
-    return np.asarray(L), (s_lo, s_hi, t_lo, t_hi)
+    L = sum(S[k] @ sp.csr_matrix(W * (-n[:, k])[None]) for k in range(3))
+    return sp.csr_matrix(L), (s_lo, s_hi, t_lo, t_hi)
 
 
 def patch_quadrature_order(sector: HypoidSector, a_s: float, a_z: float, minimum: int = 8) -> int:
@@ -643,11 +658,34 @@ def support_facets(sector: HypoidSector, clamp_cut_faces: bool = True) -> np.nda
     return sector.clamped_facets
 
 
+def _influence(sector: HypoidSector, model: ElasticModel, drive, offsets, a_s: float, a_z: float,
+               intorder: int, chunk: int = 128):
+    """FE blocks C[o] = L_oᵀ K⁻¹ L_0 (m/N, no near-field removal) for ``offsets``, the clipped patch
+    rectangles of tooth 0 and the solve time (s). Load cases are solved in blocks of ``chunk``
+    columns, so the dense displacements never exceed ndof × chunk."""
+    L0, rects = flank_operator(sector, model, drive, 0, a_s, a_z, intorder)
+    ops = {int(o): (L0 if o == 0 else flank_operator(sector, model, drive, int(o), a_s, a_z,
+                                                     intorder)[0]).T.tocsr() for o in offsets}
+    n = L0.shape[1]
+    L0c = L0.tocsc()
+    C = np.empty((len(offsets), n, n))
+    t_solve = 0.0
+    for j0 in range(0, n, chunk):
+        cols = slice(j0, min(n, j0 + chunk))
+        ts = time.perf_counter()
+        U = model.solve(L0c[:, cols].toarray())
+        t_solve += time.perf_counter() - ts
+        for k, o in enumerate(offsets):
+            C[k][:, cols] = ops[int(o)] @ U
+    return C, rects, t_solve
+
+
 def hypoid_compliance(drive, coast, *, z_teeth: int, support: Support, E: float, nu: float,
                       module: float, spec: MeshSpec = MeshSpec(), patch: tuple[float, float] = (0.25, 0.5),
                       clamp_cut_faces: bool = True, element: str = "hex27", intorder: int = 8,
                       member: str = "pinion", root_lift: tuple[float, float] = (0.0, 0.0),
-                      max_offset: int | None = None, progress=None) -> tuple[BulkCompliance, HypoidSector]:
+                      max_offset: int | None = None, full_ring_correction: float = 0.0,
+                      progress=None) -> tuple[BulkCompliance, HypoidSector]:
     """Bulk influence numbers C[o, i, j] of the drive-flank grid of a bevel/hypoid member.
 
     ``drive``/``coast``: FlankGrids of tooth 0 (matched projected nodes); ``z_teeth``;
@@ -658,7 +696,17 @@ def hypoid_compliance(drive, coast, *, z_teeth: int, support: Support, E: float,
     C[o] = L_oᵀ K⁻¹ L_0 (m/N, displacement along n_i positive into the material); the
     single-body half-space patch matrix (Boussinesq, :func:`boussinesq.patch_matrix`) of the same
     clipped rectangles is subtracted from C[0], exactly as :func:`hypoidlab.contact.fe.compliance_for_grid`.
+
+    ``full_ring_correction`` > 0 (sector models only) adds the two-level correction of the
+    sector's artificial cut-face supports that the spur model uses
+    (:func:`hypoidlab.contact.fe.compliance_for_grid`): C += C_ring,coarse − C_sector,coarse, both
+    meshed with the element counts of ``spec`` times this factor (same tooth meshes, so their
+    local discretisation errors cancel and the difference is the far-field response of the
+    closed ring that the clamped cuts suppress). The correction is stored in
+    ``sector.correction`` (offset, node_i, node_j, m/N).
     """
+    if not 0.0 <= full_ring_correction <= 1.0:
+        raise ValueError(f"full_ring_correction must be in [0, 1], got {full_ring_correction}")
     say = progress or (lambda i, msg: None)
     t0 = time.perf_counter()
     sector = hypoid_sector(drive, coast, z_teeth, support, spec, root_lift)
@@ -668,31 +716,83 @@ def hypoid_compliance(drive, coast, *, z_teeth: int, support: Support, E: float,
     sector.model = model
     say(2, f"assembly + factorisation: {model.ndof} DOF")
     a_s, a_z = patch[0] * module, patch[1] * module
-    intorder = patch_quadrature_order(sector, a_s, a_z, intorder)
-    t1 = time.perf_counter()
-    L0, (s_lo, s_hi, t_lo, t_hi) = flank_operator(sector, model, drive, 0, a_s, a_z, intorder)
-    U = model.solve(L0)
-    t2 = time.perf_counter()
-    say(3, f"solved {L0.shape[1]} load cases")
+    order = patch_quadrature_order(sector, a_s, a_z, intorder)
     offsets = np.array([o for o in sector.teeth if max_offset is None or abs(o) <= max_offset])
-    C = np.empty((offsets.size, L0.shape[1], L0.shape[1]))
-    for k, o in enumerate(offsets):
-        Lo = L0 if o == 0 else flank_operator(sector, model, drive, int(o), a_s, a_z, intorder)[0]
-        C[k] = Lo.T @ U
+    t1 = time.perf_counter()
+    C, (s_lo, s_hi, t_lo, t_hi), t_solve = _influence(sector, model, drive, offsets, a_s, a_z, order)
+    t2 = time.perf_counter()
+    say(3, f"solved {C.shape[1]} load cases")
+    timing = {k: float(v) for k, v in model.timing.items() if k != "lu_nnz"}
+    timing.update(solve=t_solve, readout=t2 - t1 - t_solve)
+    if full_ring_correction > 0 and spec.n_teeth < z_teeth:
+        tc = time.perf_counter()
+        coarse = replace(spec, refinement=spec.refinement * full_ring_correction)
+        diff = np.zeros_like(C)
+        for sign, nt, clamp in ((1.0, z_teeth, False), (-1.0, spec.n_teeth, clamp_cut_faces)):
+            cs = hypoid_sector(drive, coast, z_teeth, support, replace(coarse, n_teeth=nt), root_lift)
+            cm = elastic_model(cs.hexmesh, E, nu, support_facets(cs, clamp), element)
+            co = patch_quadrature_order(cs, a_s, a_z, intorder)
+            diff += sign * _influence(cs, cm, drive, offsets, a_s, a_z, co)[0]
+            say(3, f"ring correction model ({nt} teeth, {cm.ndof} DOF)")
+            del cm
+        C += diff
+        sector.correction = diff
+        timing["full_ring_correction"] = time.perf_counter() - tc
+    t3 = time.perf_counter()
     s_dev, t_dev, _, _ = boussinesq.flank_coordinates(drive)
     sc = s_dev.ravel() + 0.5 * (s_lo + s_hi)
-    tc = t_dev.ravel() + 0.5 * (t_lo + t_hi)
-    hs = boussinesq.patch_matrix(sc, tc, s_hi - s_lo, t_hi - t_lo, E, nu)
+    tc_ = t_dev.ravel() + 0.5 * (t_lo + t_hi)
+    hs = boussinesq.patch_matrix(sc, tc_, s_hi - s_lo, t_hi - t_lo, E, nu)
     k0 = list(offsets).index(0)
     C[k0] -= hs
-    t3 = time.perf_counter()
+    t4 = time.perf_counter()
     say(4, "influence matrices")
-    timing = {k: float(v) for k, v in model.timing.items() if k != "lu_nnz"}
-    timing.update(solve=t2 - t1, readout=t3 - t2, total=t3 - t0)
-    sector.timing["facet_quadrature_order"] = intorder
+    timing["readout"] += t4 - t3
+    timing["total"] = t4 - t0
+    sector.timing["facet_quadrature_order"] = order
     bc = BulkCompliance(C, offsets, hs, model.ndof, sector.mesh.nelements, timing, drive.shape,
                         (a_s, a_z), element, member)
     return bc, sector
+
+
+def reciprocity_measures(blocks, offsets, halfspace=None) -> dict:
+    """Maxwell–Betti checks of one member's influence blocks (dimensionless).
+
+    ``blocks`` (n_offsets, N, N) m/N with C[o, i, j] = response of node i on tooth o to a unit
+    load at node j on tooth 0, ``offsets`` the tooth offsets, ``halfspace`` (N, N) the near field
+    subtracted from the centre block (added back: the FE block Lᵀ K⁻¹ L is the one that the
+    reciprocal theorem makes symmetric).
+
+    * ``centre_asymmetry`` = max|C₀ − C₀ᵀ| / max|C₀| of the FE centre block.
+    * ``cross_tooth_mismatch[o]`` (o = 1 … max offset present on both sides) =
+      max|C[+o] − C[−o]ᵀ| / max|C[+o]|. By Maxwell–Betti, C[−o]ᵀ[i, j] is the response of node i
+      on tooth 0 to a load at node j on tooth −o, which is C[+o][i, j] of the model turned by o
+      pitches. A closed ring is unchanged by that turn, so C[+o] = C[−o]ᵀ to round-off; on a
+      sector the mismatch measures how much the cut faces break the rotational symmetry seen by
+      the loaded tooth pair.
+    * ``cross_tooth_mismatch_rms[o]`` = ‖C[+o] − C[−o]ᵀ‖_F / ‖C[+o]‖_F (the same, in the mean).
+
+    Reference: Maxwell–Betti reciprocal theorem, e.g. Timoshenko & Goodier, Theory of Elasticity
+    (1970) §93.
+    """
+    blocks = np.asarray(blocks, float)
+    offsets = [int(o) for o in np.asarray(offsets)]
+    if blocks.ndim != 3 or blocks.shape[0] != len(offsets) or blocks.shape[1] != blocks.shape[2]:
+        raise ValueError(f"reciprocity_measures: blocks must be (n_offsets, N, N) with one block per "
+                         f"offset, got {blocks.shape} for {len(offsets)} offsets")
+    if 0 not in offsets:
+        raise ValueError("reciprocity_measures: the offsets must contain the centre block 0")
+    c0 = blocks[offsets.index(0)] + (0.0 if halfspace is None else np.asarray(halfspace, float))
+    out = {"centre_asymmetry": float(np.abs(c0 - c0.T).max() / np.abs(c0).max())}
+    pairs = sorted(o for o in offsets if o > 0 and -o in offsets)
+    mis, rms = [], []
+    for o in pairs:
+        cp, cm = blocks[offsets.index(o)], blocks[offsets.index(-o)]
+        mis.append(float(np.abs(cp - cm.T).max() / np.abs(cp).max()))
+        rms.append(float(np.linalg.norm(cp - cm.T) / np.linalg.norm(cp)))
+    out.update(offset=np.array(pairs, int), cross_tooth_mismatch=np.array(mis),
+               cross_tooth_mismatch_rms=np.array(rms))
+    return out
 
 
 # ----------------------------------------------------------------------------------------------

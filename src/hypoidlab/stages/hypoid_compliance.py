@@ -4,7 +4,8 @@ Builds the hexahedral sector mesh of the pinion or the gear from its drive and c
 (tooth surfaces artefact) and the blank, clamps it (pinion: shaft-seat cylinder; gear: mounting
 plane; sector cut faces), factorises the stiffness once and writes the influence blocks
 C[offset, node_i, node_j] (m/N) with the Boussinesq near field removed from the centre block
-(docs/compliance_hypoid.md).
+(docs/compliance_hypoid.md). A sector model optionally gets the two-level full-ring correction
+(``full_ring_correction``: coarse closed ring − coarse sector added to the blocks).
 
 Inputs read:
   --surfaces  variables {member}_{side}_position, _normal, _area, _kappa1, _kappa2 on dims
@@ -115,7 +116,8 @@ def run(args):
             module=mi["module"], spec=spec, patch=(params["patch"]["profile"], params["patch"]["face"]),
             clamp_cut_faces=params["clamp_cut_faces"], element=params["element"],
             intorder=params["quadrature_order"], member=args.member, root_lift=lifts,
-            max_offset=params["max_offset"], progress=progress)
+            max_offset=params["max_offset"], full_ring_correction=params["full_ring_correction"],
+            progress=progress)
     except ValueError as exc:
         raise ConfigError(f"hypoid-compliance {args.member}: {exc}") from exc
     wall = time.perf_counter() - t0
@@ -132,9 +134,21 @@ def run(args):
     ds["fe_elements_teeth"] = variable(n_tooth, (), "1", "hexahedra in the tooth blocks")
     ds["fe_elements_rim"] = variable(bc.n_elements - n_tooth, (), "1", "hexahedra in the rim block")
     ds["fe_volume"] = variable(sector.volume(), (), "m3", "volume of the sector mesh")
+    if sector.correction is not None:
+        k0 = list(bc.offsets).index(0)
+        uncorrected = bc.matrix - sector.correction
+        ds["ring_correction_share"] = variable(
+            np.abs(sector.correction).mean(axis=(1, 2)) / np.abs(uncorrected[k0]).mean(),
+            ("offset",), "1", "mean |full-ring correction| of each block over the mean |bulk "
+            "centre block| of the uncorrected sector")
+        ds["ring_correction_mean_ratio"] = variable(
+            np.abs(bc.matrix).mean(axis=(1, 2)) / np.abs(uncorrected).mean(axis=(1, 2)), ("offset",), "1",
+            "mean |C| of each block with the full-ring correction over that of the sector alone")
     ds["time_wall"] = variable(wall, (), "s", "wall time of the compliance computation")
     ds["peak_memory"] = variable(peak, (), "By", "peak resident memory of the stage process")
     ds.attrs.update(member=args.member, loaded_side=params["side"], support=sector.support.kind,
+                    refinement=float(params["refinement"]),
+                    full_ring_correction=float(params["full_ring_correction"]) if not full_ring else 0.0,
                     n_teeth_model=n_teeth, full_ring=int(full_ring),
                     support_value=float(sector.support.value), z_teeth=mi["z_teeth"],
                     loaded_side_sign=int(sector.pair.sign_drive),

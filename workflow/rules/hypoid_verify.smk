@@ -1,0 +1,82 @@
+# Hypoid FE compliance check (docs/compliance_hypoid.md): both members' compliance on the refined
+# mesh (every element count x hypoid.verify.refinement), the LTCA at the single gear torque
+# hypoid.verify.load on the base and on the refined compliances, and the verification artefact
+# (DOF, TVMS change, Maxwell-Betti reciprocity). Only in the study DAG: the coarse configuration
+# sets hypoid.verify.enabled false and HYPOID_VERIFY_TARGETS is then empty.
+HYPOID_VERIFY = config["hypoid"].get("verify", {})
+
+
+def hypoid_fe_refined_params():
+    fe = dict(config["hypoid"]["fe"])
+    fe["refinement"] = float(fe.get("refinement", 1.0)) * float(HYPOID_VERIFY.get("refinement", 1.5))
+    return json.dumps(fe, sort_keys=True)
+
+
+def hypoid_ltca_verify_params():
+    ltca = dict(config["hypoid"]["ltca"])
+    ltca["loads"] = [float(HYPOID_VERIFY.get("load", 2000.0))]
+    return json.dumps(ltca, sort_keys=True)
+
+
+use rule hypoid_compliance as hypoid_compliance_refined with:
+    output:
+        f"{R}/hypoid/compliance_{{member}}_refined.nc",
+    params:
+        p=hypoid_fe_refined_params(),
+    log:
+        f"{LOGS}/hypoid_compliance_{{member}}_refined.log",
+    benchmark:
+        f"{BENCH}/hypoid_compliance_{{member}}_refined.tsv"
+
+
+def _verify_compliance(member):
+    def inner(wildcards):
+        suffix = "_refined" if wildcards.level == "refined" else ""
+        return f"{R}/hypoid/compliance_{member}{suffix}.nc"
+    return inner
+
+
+use rule hypoid_ltca as hypoid_ltca_verify with:
+    input:
+        **{**dict(rules.hypoid_ltca.input.items()),
+           "compliance_pinion": _verify_compliance("pinion"),
+           "compliance_gear": _verify_compliance("gear")},
+    output:
+        f"{R}/hypoid/verify/meshing_{{level}}.nc",
+    wildcard_constraints:
+        level="base|refined",
+    params:
+        p=hypoid_ltca_verify_params(),
+    log:
+        f"{LOGS}/hypoid_ltca_verify_{{level}}.log",
+    benchmark:
+        f"{BENCH}/hypoid_ltca_verify_{{level}}.tsv"
+
+
+rule hypoid_verify:
+    input:
+        compliance_pinion=f"{R}/hypoid/compliance_pinion.nc",
+        compliance_gear=f"{R}/hypoid/compliance_gear.nc",
+        compliance_pinion_refined=f"{R}/hypoid/compliance_pinion_refined.nc",
+        compliance_gear_refined=f"{R}/hypoid/compliance_gear_refined.nc",
+        meshing=f"{R}/hypoid/verify/meshing_base.nc",
+        meshing_refined=f"{R}/hypoid/verify/meshing_refined.nc",
+        schema=schema("hypoid_verify"),
+        code=src("contact/hypoid_mesh.py", "stages/hypoid_verify.py"),
+    output:
+        f"{R}/hypoid/verification.nc",
+    params:
+        p=json.dumps(HYPOID_VERIFY, sort_keys=True),
+    log:
+        f"{LOGS}/hypoid_verify.log",
+    benchmark:
+        f"{BENCH}/hypoid_verify.tsv"
+    shell:
+        "hypoidlab hypoid-verify --params {params.p:q}"
+        " --compliance-pinion {input.compliance_pinion} --compliance-gear {input.compliance_gear}"
+        " --compliance-pinion-refined {input.compliance_pinion_refined}"
+        " --compliance-gear-refined {input.compliance_gear_refined}"
+        " --meshing {input.meshing} --meshing-refined {input.meshing_refined} --out {output} > {log} 2>&1"
+
+
+HYPOID_VERIFY_TARGETS = [*rules.hypoid_verify.output] if HYPOID_VERIFY.get("enabled", False) else []
