@@ -9,10 +9,12 @@
 2. The default ω_h sweep (800 points, 500 transient + 200 sampled mesh periods, Lyapunov
    exponent on) as one up pass with the state carried, in the 8 contiguous chunks of the default
    config, run by two worker processes (2 cores), as the workflow runs it (the full sweep job
-   also makes the down and fresh passes: three times this work). Reported: wall time and the
-   total CPU time of the workers (CPU/2 ≈ the wall time on two otherwise idle cores).
+   also makes the down and fresh passes: three times this work), with the exact one-period map
+   of the contact branch as in the default config (``--no-map``: every period integrated).
+   Reported: wall time and the total CPU time of the workers (CPU/2 ≈ the wall time on two
+   otherwise idle cores).
 
-Usage: python benchmarks/dynamics_vs_scipy.py [--json] [--periods N] [--points P] [--no-sweep]
+Usage: python benchmarks/dynamics_vs_scipy.py [--json] [--periods N] [--points P] [--no-sweep] [--no-map]
 The last line of output is JSON with speedup, poincare_err, scipy_poincare_err and the times.
 """
 
@@ -30,7 +32,7 @@ from hypoidlab.dynamics import model as M
 from hypoidlab.dynamics import sweep as S
 
 SETTINGS = dict(transient=500, sampled=200, rtol=1e-8, atol=1e-10, lle=True, lle_d0=1e-6, lle_settle=50,
-                y_max=1e6, max_steps_per_period=200000, initial_offset=[0.0] * 14)
+                y_max=1e6, max_steps_per_period=200000, initial_offset=[0.0] * 14, linear_map=True)
 
 
 def _model():
@@ -69,15 +71,17 @@ def trajectory(periods: int, rtol: float, atol: float) -> dict:
     }
 
 
-def sweep_time(points: int, chunks: int = 8) -> dict:
+def sweep_time(points: int, chunks: int = 8, linear_map: bool = True) -> dict:
     values = S.sweep_values(0.05, 2.0, points)
     halves = [values[i0:i1] for i0, i1 in S.chunk_bounds(points, min(chunks, points))]
     _half((values[:1], dict(SETTINGS, transient=1, sampled=1)))  # compile cache warm
     t0 = time.perf_counter()
+    settings = dict(SETTINGS, linear_map=linear_map)
     with ProcessPoolExecutor(2) as pool:
-        parts = list(pool.map(_half, [(h, SETTINGS) for h in halves]))
+        parts = list(pool.map(_half, [(h, settings) for h in halves]))
     wall = time.perf_counter() - t0
     return {"sweep_points": points, "sweep_chunks": len(halves), "sweep_passes": "up",
+            "sweep_linear_map": linear_map,
             "sweep_periods_per_point": SETTINGS["transient"] + SETTINGS["sampled"],
             "sweep_wall_s_2_processes": wall, "sweep_cpu_s": sum(p[1] for p in parts),
             "sweep_steps": sum(p[2] for p in parts), "sweep_failed_points": sum(p[3] for p in parts)}
@@ -91,10 +95,12 @@ def main(argv=None):
     ap.add_argument("--atol", type=float, default=1e-10)
     ap.add_argument("--points", type=int, default=800, help="points of the ω_h sweep")
     ap.add_argument("--no-sweep", action="store_true", help="skip the sweep timing")
+    ap.add_argument("--no-map", action="store_true",
+                    help="sweep without the exact contact-branch map (integration of every period)")
     a = ap.parse_args(argv)
     res = trajectory(a.periods, a.rtol, a.atol)
     if not a.no_sweep:
-        res.update(sweep_time(a.points))
+        res.update(sweep_time(a.points, linear_map=not a.no_map))
     if not a.json:
         for k, v in res.items():
             print(f"{k:>28s}: {v:.6g}" if isinstance(v, float) else f"{k:>28s}: {v}")

@@ -59,16 +59,18 @@ def test_linear_limit_matches_frequency_response(example, omega_h):
     assert err < 1e-6, err
 
 
+@pytest.mark.parametrize("linear_map", [False, True])
 @pytest.mark.parametrize("omega_h, inside", [(1.87, False), (1.92, True), (2.0, True), (2.08, True),
                                              (2.13, False)])
-def test_mathieu_first_tongue(omega_h, inside):
+def test_mathieu_first_tongue(omega_h, inside, linear_map):
     """x'' + (1 + ε cos ω_h τ) x = 0: unstable for 2(1 − ε/4) ≲ ω_h ≲ 2(1 + ε/4) (first order;
     with the ε² correction the edges for ε = 0.2 are 1.908 and 2.110)."""
     eps = 0.2
     dm = M.sdof(zeta=0.0, half_backlash=0.0, f0=0.0, omega_h=omega_h, k_cos=[eps], k_sin=[0.0])
     y0 = np.zeros(14)
     y0[6] = 1e-3
-    res = I.run(dm, y0, 0, 200, y_max=1.0)
+    res = I.run(dm, y0, 0, 200, y_max=1.0, linear_map=linear_map)
+    assert res["map_periods"] == (0 if not linear_map else (200 if not inside else res["map_periods"]))
     if inside:
         assert res["status"] == I.STATUS_UNBOUNDED   # grew by > 1000× and was flagged, not dropped
         assert np.isnan(res["samples"][-1, 6])
@@ -120,6 +122,33 @@ def test_poincare_matches_scipy_dop853_with_impacts():
     # integrating straight through the kinks (no event restarts) is measurably less accurate
     loose, _ = I.reference_poincare(dm, y0, 20, method="RK45", rtol=1e-8, atol=1e-10, events=False)
     assert np.max(np.abs(loose - ref)) / np.max(np.abs(ref)) > err
+
+
+def test_linear_map_matches_integration_and_dop853(example):
+    """The exact one-period map of the contact branch: same Poincaré samples as the step-by-step
+    integration and DOP853 (1e-6), same Lyapunov exponent; with impacts it hands over to the
+    event-located integration and still matches DOP853."""
+    dm = example.with_values(omega_h=0.9)
+    y0 = _settled(dm)
+    ref, _ = I.reference_poincare(dm, y0, 12)
+    res = I.run(dm, y0, 0, 12, rtol=1e-8, atol=1e-10, linear_map=True)
+    assert res["map_periods"] == 12 and res["events"] == 0 and res["status"] == 0
+    err = np.max(np.abs(res["samples"] - ref)) / np.max(np.abs(ref))
+    assert err < 1e-6, err
+    direct = I.run(dm, y0, 0, 12, rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(res["delta_range"], direct["delta_range"], rtol=1e-6)
+    np.testing.assert_allclose(res["y_end"], direct["y_end"], rtol=0, atol=1e-6 * np.max(np.abs(ref)))
+    a = I.run(dm, M.static_equilibrium(dm), 60, 40, lle=True, lle_settle=10, linear_map=True)
+    b = I.run(dm, M.static_equilibrium(dm), 60, 40, lle=True, lle_settle=10)
+    assert a["map_periods"] == 100 and a["lle"] == pytest.approx(b["lle"], rel=1e-5)
+    # loss of contact: the map stops, the integration locates the switching events
+    dm = M.sdof(zeta=0.05, half_backlash=1.0, f0=0.1, omega_h=1.2, e_cos=[0.15], e_sin=[0.0],
+                k_cos=[0.1], k_sin=[0.05])
+    y0 = _settled(dm)
+    ref, _ = I.reference_poincare(dm, y0, 20)
+    res = I.run(dm, y0, 0, 20, rtol=1e-8, atol=1e-10, linear_map=True)
+    assert res["map_periods"] < 20 and res["events"] >= 20
+    assert np.max(np.abs(res["samples"] - ref)) / np.max(np.abs(ref)) < 1e-6
 
 
 @pytest.mark.parametrize("e1, omega_h, label", [(0.1, 0.5, "period-1"), (0.2, 0.8, "period-2"),
@@ -181,7 +210,8 @@ def test_static_equilibrium_is_a_fixed_point(example):
     assert y0[0:3] @ n < 0 < y0[3:6] @ n
 
 
-def test_sweep_passes_reveal_the_backlash_jump():
+@pytest.mark.parametrize("linear_map", [False, True])
+def test_sweep_passes_reveal_the_backlash_jump(linear_map):
     """Softening primary resonance of the backlash oscillator (Kahraman & Singh 1990): sweeping up,
     the response stays on the non-impacting branch (the linear response, amplitude
     ω²e1/|1 − ω² + 2iζω|); sweeping down with the state carried, on the impacting branch."""
@@ -190,7 +220,7 @@ def test_sweep_passes_reveal_the_backlash_jump():
     zeta, e1 = 0.02, 0.05
     dm = M.sdof(zeta=zeta, half_backlash=1.0, f0=0.1, omega_h=0.8, e_cos=[e1], e_sin=[0.0])
     st = dict(transient=300, sampled=20, rtol=1e-8, atol=1e-10, lle=False, lle_d0=1e-6, lle_settle=0,
-              y_max=1e6, max_steps_per_period=100000, initial_offset=[0.0] * 14)
+              y_max=1e6, max_steps_per_period=100000, initial_offset=[0.0] * 14, linear_map=linear_map)
     vals = np.array([0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9])  # the up pass jumps between 0.8 and 0.85
     out = S.sweep_chunk(dm, "omega_h", vals, st)
     up, down, fresh = 0, 1, 2
@@ -202,3 +232,5 @@ def test_sweep_passes_reveal_the_backlash_jump():
     assert out["delta_min"][down, i] < 1.0 and amp[down, i] > 3 * linear
     np.testing.assert_allclose(amp[fresh, :4], amp[up, :4], rtol=1e-6)
     assert np.all(out["status"] == 0)
+    if linear_map:   # the non-impacting up branch is advanced by the map, the impacting one is not
+        assert out["map_periods"][up, i] == 320 and out["map_periods"][down, i] < 320

@@ -138,3 +138,37 @@ def test_missing_load_and_bad_order_are_clear_errors(artefacts, capsys):
                "--out", str(d / "x.nc")])
     assert rc == 2 and "--chunk 5" in capsys.readouterr().err
     assert not (d / "x.nc").exists()
+
+
+def test_selected_order_reuses_an_integer_order_run(artefacts):
+    """'selected' = order n for k and e -> the workflow gathers the order-n chunks, relabelled."""
+    from hypoidlab.stages.dynamics_sweep import alias_order
+
+    d, _, fpath, params = artefacts
+    four = read_artefact(fpath, kind="fourier")
+    # synthetic k has harmonics 1, 2 (selected 2); the TE 1 and 3 (selected 3): no alias
+    assert list(four["tvms_selected_order"].values) == [2, 2]
+    assert list(four["lte_selected_order"].values) == [3, 3]
+    assert alias_order(fpath, 300.0, ["2", "4", "selected"]) == "selected"
+    same = four.copy()
+    same["lte_selected_order"] = same["lte_selected_order"] * 0 + 2
+    spath = write_artefact(same, d / "coefficients_same.nc", title="fourier", stage="test", kind="fourier")
+    assert alias_order(spath, 300.0, ["2", "4"]) == "2"
+    assert alias_order(spath, 300.0, ["4"]) == "selected"
+    with pytest.raises(Exception, match="available: 100, 300"):
+        alias_order(spath, 500.0, ["2"])
+    chunks = [str(d / f"omega_c{c}.nc") for c in (0, 1)]
+    if not all((d / f"omega_c{c}.nc").exists() for c in (0, 1)):
+        pytest.skip("needs the chunks of test_sweep_chunks_gather_and_classify")
+    out = str(d / "omega_selected.nc")
+    assert main(["dynamics-gather", "--params", params, "--chunks", *chunks, "--order", "selected",
+                 "--out", out]) == 0
+    ds = read_artefact(out, kind="dynamics-sweep")
+    ref = read_artefact(d / "omega.nc", kind="dynamics-sweep")
+    assert ds.attrs["fourier_order"] == "selected" and ds.attrs["same_run_as_order"] == "2"
+    np.testing.assert_array_equal(ds["samples"].values, ref["samples"].values)
+    np.testing.assert_array_equal(ds["response_class"].values, ref["response_class"].values)
+    # only 'selected' may alias, and only chunks with equal k and e orders
+    assert main(["dynamics-gather", "--params", params, "--chunks", *chunks, "--order", "4",
+                 "--out", str(d / "bad.nc")]) == 2
+    assert not (d / "bad.nc").exists()

@@ -122,6 +122,7 @@ properties:
       lle: {type: boolean, default: true, description: "compute the largest Lyapunov exponent (two-trajectory method)"}
       lle_d0: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 1.0e-6, description: "shadow-trajectory distance (units of b_c)"}
       lle_settle: {type: integer, minimum: 0, default: 50, description: "mesh periods the shadow runs before the sampled ones (alignment)"}
+      linear_map: {type: boolean, default: true, description: "sweeps: advance the mesh periods in which the teeth stay in contact (all with zero backlash) by the exact one-period affine map of the linear contact-branch field, the event-located integration from the first period that may lose contact (docs/dynamics.md)"}
   classification:
     type: object
     additionalProperties: false
@@ -177,6 +178,15 @@ properties:
           zeta: {$ref: "#/$defs/range", default: {start: 0.005, stop: 0.2, points: 24}}
           chunks: {type: integer, minimum: 1, default: 4, description: "jobs per map (groups of zeta rows)"}
           orders: {$ref: "#/$defs/orders", default: [selected]}
+          loads:
+            default: lowest
+            description: >
+              loads (N m) the map is computed for: 'lowest' (the lightest dynamics load, where
+              Wang et al. 2024 find chaos), 'all' (every dynamics load), or a list of loads, each one
+              of dynamics.loads of the meshing source
+            anyOf:
+              - {type: string, enum: [lowest, all]}
+              - {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
   response:
     type: object
     additionalProperties: false

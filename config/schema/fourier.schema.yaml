@@ -9,7 +9,7 @@ properties:
   meshing:
     type: string
     enum: [spur, hypoid]
-    default: spur
+    default: hypoid
     description: >
       which meshing artefact is fitted: results/<meshing>/meshing.nc ("spur" = the
       verification pair, "hypoid" = the studied hypoid pair)

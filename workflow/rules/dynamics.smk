@@ -2,8 +2,13 @@
 # omega_h, and the figure notebook 04_dynamics. The meshing source is config fourier.meshing
 # (one value switches spur <-> hypoid for the whole chain); the loads of that source are
 # config dynamics.loads[<source>].
+# The "selected" Fourier order: when the Fourier stage selects, at a load, an order n (for both k
+# and e) that is also an integer order of the same sweep, the selected sweep is the order-n sweep;
+# its chunks are not integrated twice: the gather of O{selected} reads the O{n} chunks and records
+# same_run_as_order = n (an input function on the fourier checkpoint).
+# The regime map runs for the loads of config dynamics.sweeps.regime.loads (default: the lowest).
 DYN = config["dynamics"]
-DYN_SOURCE = config["fourier"].get("meshing", "spur")
+DYN_SOURCE = config["fourier"].get("meshing", "hypoid")
 DYN_MESHING = f"{R}/{DYN_SOURCE}/meshing.nc"
 DYN_FOURIER = f"{R}/fourier/coefficients.nc"
 DYN_LOADS = [f"{float(v):g}" for v in DYN["loads"][DYN_SOURCE]]
@@ -16,15 +21,46 @@ def dyn_orders(sweep):
     return [str(o) for o in DYN_SWEEPS[sweep]["orders"]]
 
 
+def dyn_sweep_loads(sweep):
+    """Loads of a sweep: all dynamics loads; the regime map those of sweeps.regime.loads."""
+    if sweep != "regime":
+        return DYN_LOADS
+    choice = DYN_SWEEPS["regime"].get("loads", "lowest")
+    if choice == "all":
+        return DYN_LOADS
+    if choice == "lowest":
+        return [min(DYN_LOADS, key=float)]
+    chosen = [f"{float(v):g}" for v in choice]
+    missing = [v for v in chosen if v not in DYN_LOADS]
+    if missing:
+        raise ValueError(f"config dynamics.sweeps.regime.loads: {missing} not in dynamics.loads.{DYN_SOURCE} "
+                         f"(allowed: {DYN_LOADS})")
+    return chosen
+
+
+def dyn_run_order(wildcards):
+    """The order name whose chunks hold the sweep: an integer order n for "selected" when the
+    Fourier stage selects n for k and e at this load and n is an order of the same sweep."""
+    if wildcards.order != "selected":
+        return wildcards.order
+    ints = [o for o in dyn_orders(wildcards.sweep) if o != "selected"]
+    if not ints:
+        return "selected"
+    from hypoidlab.stages.dynamics_sweep import alias_order
+
+    return alias_order(checkpoints.fourier.get().output.nc, float(wildcards.load), ints)
+
+
 def dyn_chunks(wildcards):
     n = DYN_SWEEPS[wildcards.sweep]["chunks"]
-    return [f"{R}/dynamics/chunks/{wildcards.sweep}_L{wildcards.load}_O{wildcards.order}_c{c}.nc"
+    order = dyn_run_order(wildcards)
+    return [f"{R}/dynamics/chunks/{wildcards.sweep}_L{wildcards.load}_O{order}_c{c}.nc"
             for c in range(n)]
 
 
 DYN_SWEEP_FILES = {
     sweep: {(load, order): f"{R}/dynamics/{sweep}_L{load}_O{order}.nc"
-            for load in DYN_LOADS for order in dyn_orders(sweep)}
+            for load in dyn_sweep_loads(sweep) for order in dyn_orders(sweep)}
     for sweep in ("omega", "damping", "backlash", "regime")
 }
 DYN_RESPONSE_ORDER = str(DYN["response"]["order"])
@@ -100,7 +136,8 @@ rule dynamics_gather:
     benchmark:
         f"{BENCH}/dynamics_gather_{{sweep}}_L{{load}}_O{{order}}.tsv"
     shell:
-        "hypoidlab dynamics-gather --params {params.p:q} --chunks {input.chunks} --out {output} > {log} 2>&1"
+        "hypoidlab dynamics-gather --params {params.p:q} --chunks {input.chunks} --order {wildcards.order}"
+        " --out {output} > {log} 2>&1"
 
 
 rule dynamics_response:

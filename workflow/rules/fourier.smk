@@ -1,10 +1,12 @@
 # Fourier fits of the mesh stiffness and the loaded TE of one meshing artefact (spur or hypoid,
 # config fourier.meshing), with order selection; the figure notebook 03_fourier_fits.
-FOURIER_MESHING = f"{R}/{config['fourier'].get('meshing', 'spur')}/meshing.nc"
+# A checkpoint: the dynamics rules read the selected orders from its output to reuse the sweep
+# chunks of an integer order the selection resolves to (workflow/rules/dynamics.smk).
+FOURIER_MESHING = f"{R}/{config['fourier'].get('meshing', 'hypoid')}/meshing.nc"
 FOURIER_FIGURES = ["fourier_tvms_fits", "fourier_lte_fits", "fourier_r2"]
 
 
-rule fourier:
+checkpoint fourier:
     input:
         meshing=FOURIER_MESHING,
         schema=schema("fourier"),

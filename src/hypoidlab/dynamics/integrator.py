@@ -28,6 +28,22 @@ d0 at every Poincaré time; λ_1 = Σ ln(d_k/d0) / (N T). The vector field is co
 piecewise linear in the state (the dead zone f is continuous), so no saltation correction is
 needed and the finite-distance estimate converges for small d0.
 
+Exact one-period map while the teeth stay in contact (``linear_map``): on the contact branch
+δ > b the dead zone is f(δ) = δ − b, so the field is linear time-periodic, and with the shift
+x̃ = x − b (δ̃ = δ − b) it is the field of the same model with b = 0. Its Poincaré map over one mesh
+period is affine, ỹ_{k+1} = Φ ỹ_k + c (Floquet; Φ the monodromy matrix). Φ (14 homogeneous
+runs from the unit vectors, F̄_0 = 0, no TE term) and c (one run from ỹ = 0 with the full forcing)
+are integrated once per parameter point with this integrator at rtol/100, atol/100, together with
+δ̃ on a uniform grid of ``8 × steps`` points per period (δ̃(t_m) = G_m·ỹ_k + h_m, exact in ỹ_k).
+The periods are then advanced by the map as long as δ̃ > 0 on that grid with a margin of the
+largest change of δ̃ between neighbouring grid points; at the first period that fails the test
+the run continues with the event-located integration from that period's exact Poincaré state (from
+the period before the Lyapunov shadow starts when the shadow is already running). With b = 0 the
+field is linear everywhere and the map is used throughout. The Lyapunov shadow on the map is the
+same two-trajectory renormalisation (the shadow advanced by the same map). Valid because the map
+is exact for the linear field; the samples differ from the step-by-step integration only by the
+integration error (tested against it and against DOP853).
+
 Status codes (never dropped, always returned): 0 ok, 1 the state left the bound |y_i| ≤ y_max or
 became non-finite (unbounded response), 2 step size underflow, 3 too many steps in one period.
 """
@@ -156,6 +172,28 @@ def rhs(t, y, p, kc, ks, ec, es, dy):
 def _dense_delta(r, theta):
     """δ on the 4th-order dense-output polynomial of the last step, at θ ∈ [0, 1]."""
     return r[0] + theta * (r[1] + (1.0 - theta) * (r[2] + theta * (r[3] + (1.0 - theta) * r[4])))
+
+
+@njit(cache=True)
+def _parabola_vertex(dm, dc, dp):
+    """Offset (in grid spacings, within ±1) and value of the vertex of the parabola through
+    (−1, dm), (0, dc), (1, dp); (0, dc) when the three are collinear."""
+    curv = dp - 2.0 * dc + dm
+    if curv == 0.0:
+        return 0.0, dc
+    off = min(max(-0.5 * (dp - dm) / curv, -1.0), 1.0)
+    return off, dc + 0.5 * off * (dp - dm) + 0.5 * off * off * curv
+
+
+@njit(cache=True)
+def _refine_extremum(r, j):
+    """δ on the step's dense polynomial at the parabolic vertex through the scan points around
+    index j (θ = j/N_SCAN): the extreme of δ between scan points, to O(Δθ³)."""
+    jc = min(max(j, 1), N_SCAN - 1)
+    dth = 1.0 / N_SCAN
+    off, _ = _parabola_vertex(_dense_delta(r, (jc - 1) * dth), _dense_delta(r, jc * dth),
+                              _dense_delta(r, (jc + 1) * dth))
+    return _dense_delta(r, (jc + off) * dth)
 
 
 @njit(cache=True)
@@ -387,18 +425,20 @@ def advance(y, t0, t1, h, p, kc, ks, ec, es, rtol, atol, y_max, max_steps, sides
             sides[which] = -sides[which]
             stats[4] += 1
         t_new = t1 if land else t + h_try
-        dmin = min(r[0], r[0] + r[1])
-        dmax = max(r[0], r[0] + r[1])
-        for j in range(1, N_SCAN):
+        dmin = r[0]
+        dmax = r[0]
+        jmin = 0
+        jmax = 0
+        for j in range(1, N_SCAN + 1):
             dj = _dense_delta(r, j / N_SCAN)
             if dj < dmin:
-                dmin = dj
+                dmin, jmin = dj, j
             if dj > dmax:
-                dmax = dj
+                dmax, jmax = dj, j
         if dmin < stats[0]:
-            stats[0] = dmin
+            stats[0] = min(dmin, _refine_extremum(r, jmin))
         if dmax > stats[1]:
-            stats[1] = dmax
+            stats[1] = max(dmax, _refine_extremum(r, jmax))
         # dense history samples in (t, t_new]
         if hist_dt > 0.0:
             while hist_n[0] < hist_cap:
@@ -544,27 +584,252 @@ def simulate(y0, p, kc, ks, ec, es, n_transient, n_sampled, rtol, atol, y_max, m
     return y, samples, delta_range, lle_val, status, stats, hist_t, hist_y
 
 
+@njit(cache=True)
+def affine_iterate(phi, c, g, hv, y0, n_transient, n_sampled, y_max, lle, d0, lle_settle, T, check):
+    """Advance the Poincaré state ỹ (shifted, b = 0 coordinates) by ỹ ← Φ ỹ + c while δ̃ = G ỹ + h
+    stays positive on the grid of one period (with a margin of the largest grid jump of δ̃).
+
+    Returns ``(k_stop, y_states (total+1, 14), samples (n_sampled, 14), [δ̃min, δ̃max] over the
+    sampled periods done, lle_sum, lle_count, status)``: k_stop = the first period not advanced
+    (total when all were), y_states[k] = ỹ at τ = kT for k ≤ k_stop."""
+    n = y0.size
+    m = hv.size
+    total = n_transient + n_sampled
+    ys_all = np.full((total + 1, n), np.nan)
+    samples = np.full((n_sampled, n), np.nan)
+    y = y0.copy()
+    for i in range(n):
+        ys_all[0, i] = y[i]
+    sh = np.zeros(n)
+    ynew = np.empty(n)
+    shn = np.empty(n)
+    dr = np.array([np.inf, -np.inf])
+    start_shadow = max(0, n_transient - lle_settle)
+    lle_sum = 0.0
+    lle_count = 0
+    # bound of |G_m·v| over the grid: ‖G_m‖₂ ‖v‖₂ ≤ gnorm ‖v‖₂
+    gnorm = 0.0
+    for j in range(m):
+        sg = 0.0
+        for i in range(n):
+            sg += g[j, i] * g[j, i]
+        gnorm = max(gnorm, np.sqrt(sg))
+    y_ref = y.copy()
+    dgrid = np.empty(m)
+    slack_ref = -1.0   # dmin − jump at y_ref (negative: no reference yet)
+    for k in range(total):
+        if check:
+            # skip the grid when the reference's slack covers the change since it:
+            # dmin(y) ≥ dmin_ref − gnorm Δ, jump(y) ≤ jump_ref + 2 gnorm Δ
+            dist = 0.0
+            for i in range(n):
+                dist += (y[i] - y_ref[i]) ** 2
+            safe = slack_ref > 3.0 * gnorm * np.sqrt(dist)
+            if k >= n_transient or not safe:
+                dmin = np.inf
+                dmax = -np.inf
+                jmin = 0
+                jmax = 0
+                jump = 0.0
+                prev = 0.0
+                for j in range(m):
+                    d = hv[j]
+                    for i in range(n):
+                        d += g[j, i] * y[i]
+                    dgrid[j] = d
+                    if d < dmin:
+                        dmin, jmin = d, j
+                    if d > dmax:
+                        dmax, jmax = d, j
+                    if j > 0 and abs(d - prev) > jump:
+                        jump = abs(d - prev)
+                    prev = d
+                if not (dmin > jump):
+                    return k, ys_all, samples, dr, lle_sum, lle_count, STATUS_OK
+                if not safe:
+                    slack_ref = dmin - jump
+                    for i in range(n):
+                        y_ref[i] = y[i]
+                if k >= n_transient:
+                    # extremes between grid points: parabolic vertex of the three around them
+                    if dmin < dr[0]:
+                        jc = min(max(jmin, 1), m - 2)
+                        _, v = _parabola_vertex(dgrid[jc - 1], dgrid[jc], dgrid[jc + 1])
+                        dr[0] = min(dmin, v)
+                    if dmax > dr[1]:
+                        jc = min(max(jmax, 1), m - 2)
+                        _, v = _parabola_vertex(dgrid[jc - 1], dgrid[jc], dgrid[jc + 1])
+                        dr[1] = max(dmax, v)
+        for i in range(n):
+            acc = c[i]
+            for j in range(n):
+                acc += phi[i, j] * y[j]
+            ynew[i] = acc
+        for i in range(n):
+            y[i] = ynew[i]
+            ys_all[k + 1, i] = y[i]
+        for i in range(n):
+            if not (abs(y[i]) <= y_max):
+                return k + 1, ys_all, samples, dr, lle_sum, lle_count, STATUS_UNBOUNDED
+        if k >= n_transient:
+            for i in range(n):
+                samples[k - n_transient, i] = y[i]
+        if lle and k + 1 >= start_shadow:
+            if k + 1 == start_shadow:
+                for i in range(n):
+                    sh[i] = d0 / np.sqrt(n)
+                continue
+            # the shadow's offset from the main state advances by Φ (the map is affine)
+            dist = 0.0
+            for i in range(n):
+                acc = 0.0
+                for j in range(n):
+                    acc += phi[i, j] * sh[j]
+                shn[i] = acc
+                dist += acc * acc
+            dist = np.sqrt(dist)
+            if not (dist > 0.0) or not np.isfinite(dist):
+                for i in range(n):
+                    sh[i] = d0 / np.sqrt(n)
+            else:
+                if k >= n_transient:
+                    lle_sum += np.log(dist / d0)
+                    lle_count += 1
+                for i in range(n):
+                    sh[i] = shn[i] * (d0 / dist)
+    return total, ys_all, samples, dr, lle_sum, lle_count, STATUS_OK
+
+
+def period_map(dm, rtol: float, atol: float, max_steps: int):
+    """(Φ, c, G, h, steps) of the contact-branch field of ``dm`` in shifted coordinates (x̃ = x − b,
+    the b = 0 field): ỹ(T) = Φ ỹ(0) + c and δ̃(t_m) = G_m·ỹ(0) + h_m on the uniform grid
+    t_m = m·T/M, m = 1..M, M = 8 × the steps of the forced run from ỹ = 0 (at least 64).
+    None if an auxiliary run fails."""
+    from .model import deflection
+
+    p, kc, ks, ec, es = dm.arrays()
+    pl = p.copy()
+    pl[P_B] = 0.0
+    ph = pl.copy()
+    ph[P_F0] = 0.0
+    empty = np.zeros(0)
+    n = N_STATE
+    # a first forced run from ỹ = 0 sizes the grid (a property of the parameter point only)
+    y, _, _, _, st, stats, _, _ = simulate(np.zeros(n), pl, kc, ks, ec, es, 0, 1, rtol, atol, 1e300,
+                                           max_steps, False, 1e-6, 0, 0, 0)
+    if st != STATUS_OK:
+        return None
+    m = max(64, 8 * int(stats[2]))
+    steps = int(stats[2])
+    y, _, _, _, st, stats, _, hy = simulate(np.zeros(n), pl, kc, ks, ec, es, 0, 1, rtol, atol, 1e300,
+                                            max_steps, False, 1e-6, 0, m, 1)
+    if st != STATUS_OK or not np.all(np.isfinite(hy)):
+        return None
+    steps += int(stats[2])
+    c = y.copy()
+    hv = deflection(hy, pl)
+    phi = np.empty((n, n))
+    g = np.empty((m, n))
+    for i in range(n):
+        e = np.zeros(n)
+        e[i] = 1.0
+        y, _, _, _, st, stats, _, hy = simulate(e, ph, kc, ks, empty, empty, 0, 1, rtol, atol, 1e300,
+                                                max_steps, False, 1e-6, 0, m, 1)
+        if st != STATUS_OK or not np.all(np.isfinite(hy)):
+            return None
+        steps += int(stats[2])
+        phi[:, i] = y
+        g[:, i] = deflection(hy, ph)
+    return phi, c, g, hv, steps
+
+
+def _run_map(dm, y0, n_transient, n_sampled, *, rtol, atol, y_max, max_steps, lle, d0, lle_settle):
+    """The exact one-period map of :func:`affine_iterate` (docs above); a result dict like
+    :func:`run`'s plus ``restart`` = (period, state) where the event-located integration must take
+    over (None when the map did all periods)."""
+    p = dm.p
+    b = p[P_B]
+    T = 2.0 * np.pi / p[P_OMEGA]
+    total = n_transient + n_sampled
+    pm = period_map(dm, rtol * 1e-2, atol * 1e-2, max_steps)
+    if pm is None:
+        return None
+    phi, c, g, hv, steps = pm
+    yt = np.asarray(y0, float).copy()
+    yt[6] -= b
+    k_stop, ys_all, samples, dr, lle_sum, lle_count, status = affine_iterate(
+        phi, c, g, hv, yt, int(n_transient), int(n_sampled), float(y_max), bool(lle), float(d0),
+        int(lle_settle), T, b > 0.0)
+    ys_all[:, 6] += b
+    samples[:, 6] += b
+    out = {"samples": samples, "delta_range": dr + b, "status": int(status), "steps": steps, "rejected": 0,
+           "events": 0, "map_periods": int(k_stop), "restart": None}
+    if status != STATUS_OK or k_stop == total:
+        out["y_end"] = ys_all[k_stop].copy()
+        out["lle"] = lle_sum / (lle_count * T) if lle_count > 0 else np.nan
+        if status != STATUS_OK:
+            out["samples"][max(k_stop - n_transient, 0):] = np.nan
+        return out
+    start_shadow = max(0, n_transient - lle_settle)
+    j = min(k_stop, start_shadow - 1) if (lle and k_stop >= start_shadow) else k_stop
+    j = max(j, 0)
+    out["map_periods"] = j
+    out["restart"] = (j, ys_all[j].copy())
+    return out
+
+
 # --------------------------------------------------------------------------------------------
 # Python driver and SciPy reference
 
 
 def run(dm, y0, n_transient: int, n_sampled: int, *, rtol: float = 1e-8, atol: float = 1e-10,
         y_max: float = 1e6, max_steps: int = 200000, lle: bool = False, d0: float = 1e-6,
-        lle_settle: int = 50, hist_per_period: int = 0, hist_periods: int = 0) -> dict:
+        lle_settle: int = 50, hist_per_period: int = 0, hist_periods: int = 0,
+        linear_map: bool = False) -> dict:
     """:func:`simulate` on a :class:`~hypoidlab.dynamics.model.Dimensionless` model; a dict of
     the results (``y_end``, ``samples``, ``delta_range``, ``lle``, ``status``, ``steps``,
-    ``rejected``, ``events``, ``hist_t``, ``hist_y``)."""
+    ``rejected``, ``events``, ``hist_t``, ``hist_y``, ``map_periods``).
+
+    ``linear_map``: advance the periods in which the teeth stay in contact (all, when b = 0) by
+    the exact one-period affine map (module docstring); ``map_periods`` = the periods so advanced
+    (0 without). Not used with a dense history (``hist_per_period`` > 0)."""
     y0 = np.ascontiguousarray(y0, dtype=float)
     if y0.shape != (N_STATE,):
         raise ValueError(f"initial state must have {N_STATE} components, got shape {y0.shape}")
     if hist_periods > n_sampled:
         raise ValueError("hist_periods must not exceed n_sampled")
+    nt, ns = int(n_transient), int(n_sampled)
+    kw = dict(rtol=float(rtol), atol=float(atol), y_max=float(y_max), max_steps=int(max_steps), lle=bool(lle),
+              d0=float(d0), lle_settle=int(lle_settle))
+    head = None
+    if linear_map and hist_per_period <= 0 and ns > 0:
+        head = _run_map(dm, y0, nt, ns, **kw)
+        if head is not None and head["restart"] is None:
+            head.pop("restart")
+            head.update(hist_t=np.full(0, np.nan), hist_y=np.full((0, N_STATE), np.nan))
+            return head
+    j = 0
+    if head is not None:
+        j, y0 = head["restart"]
+        y0 = np.ascontiguousarray(y0)
+    nt2 = max(nt - j, 0)
+    ns2 = ns - max(j - nt, 0)
     y, s, dr, lam, status, stats, ht, hy = simulate(
-        y0, *dm.arrays(), int(n_transient), int(n_sampled), float(rtol), float(atol), float(y_max),
-        int(max_steps), bool(lle), float(d0), int(lle_settle), int(hist_per_period), int(hist_periods))
-    return {"y_end": y, "samples": s, "delta_range": dr, "lle": lam, "status": int(status),
-            "steps": int(stats[2]), "rejected": int(stats[3]), "events": int(stats[4]),
-            "hist_t": ht, "hist_y": hy}
+        y0, *dm.arrays(), nt2, ns2, kw["rtol"], kw["atol"], kw["y_max"], kw["max_steps"], kw["lle"],
+        kw["d0"], kw["lle_settle"], int(hist_per_period), int(hist_periods))
+    out = {"y_end": y, "samples": s, "delta_range": dr, "lle": lam, "status": int(status),
+           "steps": int(stats[2]), "rejected": int(stats[3]), "events": int(stats[4]),
+           "hist_t": ht, "hist_y": hy, "map_periods": 0}
+    if head is not None and j > 0:
+        done = max(j - nt, 0)   # sampled periods already advanced by the map
+        samples = head["samples"].copy()
+        samples[done:] = s
+        hd = head["delta_range"]
+        out.update(samples=samples, steps=out["steps"] + head["steps"], map_periods=j,
+                   delta_range=np.array([min(dr[0], hd[0]), max(dr[1], hd[1])]))
+    elif head is not None:
+        out["steps"] += head["steps"]
+    return out
 
 
 def reference_poincare(dm, y0, n_periods: int, *, method: str = "DOP853", rtol: float = 1e-12,

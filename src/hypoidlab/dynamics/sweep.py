@@ -80,6 +80,7 @@ def _empty(n_pass: int, n_points: int, n_sampled: int) -> dict:
         "status": np.zeros((n_pass, n_points), dtype=np.int8),
         "steps": np.zeros((n_pass, n_points), dtype=np.int64),
         "events": np.zeros((n_pass, n_points), dtype=np.int64),
+        "map_periods": np.zeros((n_pass, n_points), dtype=np.int64),
     }
 
 
@@ -91,6 +92,7 @@ def _store(out: dict, k: int, i: int, res: dict, dm: Dimensionless) -> None:
     out["status"][k, i] = res["status"]
     out["steps"][k, i] = res["steps"]
     out["events"][k, i] = res["events"]
+    out["map_periods"][k, i] = res["map_periods"]
 
 
 def sweep_chunk(dm: Dimensionless, parameter: str, values, settings: dict,
@@ -98,9 +100,11 @@ def sweep_chunk(dm: Dimensionless, parameter: str, values, settings: dict,
     """Up, down and fresh passes (see the module docstring) over one chunk of ``values``.
 
     ``settings``: transient, sampled (mesh periods), rtol, atol, lle (bool), lle_d0,
-    lle_settle, y_max, max_steps_per_period, initial_offset (14). Returns arrays with dims
-    (pass, point, ...): samples (…, sampled, 14), delta_min, delta_max (dimensionless δ̄ over the
-    sampled periods), half_backlash (b̄ of the point), lle (per unit τ), status, steps, events.
+    lle_settle, y_max, max_steps_per_period, initial_offset (14), linear_map (optional, default
+    False: the exact one-period map of the contact branch, :func:`~.integrator.run`). Returns arrays
+    with dims (pass, point, ...): samples (…, sampled, 14), delta_min, delta_max (dimensionless δ̄
+    over the sampled periods), half_backlash (b̄ of the point), lle (per unit τ), status, steps,
+    events, map_periods.
     A diverged point (status ≠ 0) keeps NaN samples after the failure; the carried state then
     restarts from the fresh initial condition.
     """
@@ -112,7 +116,7 @@ def sweep_chunk(dm: Dimensionless, parameter: str, values, settings: dict,
     out = _empty(len(passes), values.size, settings["sampled"])
     kw = dict(rtol=settings["rtol"], atol=settings["atol"], y_max=settings["y_max"],
               max_steps=settings["max_steps_per_period"], lle=settings["lle"], d0=settings["lle_d0"],
-              lle_settle=settings["lle_settle"])
+              lle_settle=settings["lle_settle"], linear_map=bool(settings.get("linear_map", False)))
     nt, ns = settings["transient"], settings["sampled"]
     offset = settings["initial_offset"]
     top_state = None

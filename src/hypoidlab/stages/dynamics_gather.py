@@ -26,6 +26,9 @@ def add_arguments(parser):
     add_params_argument(parser, "dynamics")
     parser.add_argument("--chunks", required=True, nargs="+", help="chunk artefacts (netCDF), any order")
     parser.add_argument("--out", required=True, help="sweep artefact to write (netCDF)")
+    parser.add_argument("--order", default=None,
+                        help="Fourier order name of the gathered artefact when it differs from the chunks' "
+                             "(the 'selected' sweep reusing the chunks of the integer order it resolves to)")
 
 
 def concatenate(chunks: list[xr.Dataset]) -> xr.Dataset:
@@ -45,6 +48,28 @@ def concatenate(chunks: list[xr.Dataset]) -> xr.Dataset:
     ds = xr.concat(chunks, dim=dim, data_vars="minimal", coords="minimal", compat="override",
                    combine_attrs="override")
     ds.attrs = {k: v for k, v in chunks[0].attrs.items() if k not in ("chunk",)}
+    return ds
+
+
+def relabel_order(ds: xr.Dataset, order: str | None) -> xr.Dataset:
+    """Name the gathered sweep by ``order`` when its chunks were run under another order name.
+
+    Used for the "selected" sweep when the order selected by the Fourier stage equals an integer
+    order of the same sweep (both k and e): the model is then identical, so the workflow gathers
+    that order's chunks instead of integrating the same sweep twice. The artefact records it:
+    ``fourier_order`` = ``order``, ``same_run_as_order`` = the chunks' order."""
+    run_order = str(ds.attrs["fourier_order"])
+    if order is None or str(order) == run_order:
+        return ds
+    if str(order) != "selected":
+        raise ArtefactError(f"--order {order}: only 'selected' may reuse the chunks of order {run_order}")
+    orders = (int(ds.attrs["tvms_order"]), int(ds.attrs["lte_order"]))
+    if orders != (int(run_order), int(run_order)):
+        raise ArtefactError(f"--order selected reusing order {run_order}: the chunks have k/e orders "
+                            f"{orders}")
+    ds = ds.copy()
+    ds.attrs["fourier_order"] = str(order)
+    ds.attrs["same_run_as_order"] = run_order
     return ds
 
 
@@ -94,7 +119,7 @@ def classify_all(ds: xr.Dataset, cls: dict) -> xr.Dataset:
 def run(args):
     params = stage_params(args, "dynamics")
     chunks = [read_artefact(p, kind="dynamics-sweep-chunk") for p in args.chunks]
-    ds = classify_all(concatenate(chunks), params["classification"])
+    ds = classify_all(relabel_order(concatenate(chunks), args.order), params["classification"])
     write_artefact(ds, args.out, title=f"dynamics sweep '{ds.attrs['sweep']}' at {ds.attrs['load']:g} N m, "
                    f"Fourier order {ds.attrs['fourier_order']}", stage="dynamics-gather",
                    config_section=params, inputs=args.chunks, references=REFERENCES, kind="dynamics-sweep")

@@ -62,12 +62,33 @@ def parse_order(text: str):
     return n
 
 
+def alias_order(fourier_path, load: float, orders) -> str:
+    """The integer order among ``orders`` that "selected" resolves to at ``load``, else "selected".
+
+    "selected" resolves separately for the stiffness and the TE series (the ``*_selected_order``
+    variables of the Fourier artefact); only when both equal the same integer order n of the
+    sweep is the selected model identical to the order-n one, and the workflow then gathers the
+    order-n chunks for the selected sweep (``dynamics-gather --order selected``)."""
+    four = read_artefact(fourier_path, kind="fourier")
+    loads = four["load"].values
+    hit = np.flatnonzero(np.isclose(loads, float(load), rtol=1e-9, atol=1e-9))
+    if hit.size == 0:
+        raise ConfigError(f"load {load:g} N m is not in the Fourier artefact {fourier_path} (available: "
+                          f"{', '.join(f'{v:g}' for v in loads)} N m)")
+    fi = int(hit[0])
+    nk = int(four["tvms_selected_order"].values[fi])
+    ne = int(four["lte_selected_order"].values[fi])
+    ints = {int(o) for o in orders if str(o) != "selected"}
+    return str(nk) if nk == ne and nk in ints else "selected"
+
+
 def settings_of(params: dict) -> dict:
     """Integration settings of :func:`hypoidlab.dynamics.sweep.sweep_chunk` from the section."""
     it = params["integrator"]
     return dict(transient=params["transient"], sampled=params["sampled"], rtol=it["rtol"], atol=it["atol"],
                 lle=it["lle"], lle_d0=it["lle_d0"], lle_settle=it["lle_settle"], y_max=it["y_max"],
-                max_steps_per_period=it["max_steps_per_period"], initial_offset=params["initial_offset"])
+                max_steps_per_period=it["max_steps_per_period"], initial_offset=params["initial_offset"],
+                linear_map=it["linear_map"])
 
 
 def load_model(params: dict, meshing_path: str, fourier_path: str, load: float, order):
@@ -113,6 +134,9 @@ def chunk_dataset(res: dict, dims_lead: tuple[str, ...], coords: dict, attrs: di
                                                   for _, v in sorted(STATUS_NAMES.items()))),
         "steps": variable(res["steps"], d, "1", "accepted integration steps"),
         "events": variable(res["events"], d, "1", "switching events delta = +-b located"),
+        "map_periods": variable(res["map_periods"], d, "1",
+                                "mesh periods advanced by the exact one-period map of the contact branch "
+                                "(the rest by the event-located integration)"),
     }
     ds = xr.Dataset(data, coords=coords, attrs=attrs)
     ds.attrs["length_scale"] = b_c
