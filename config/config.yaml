@@ -73,6 +73,7 @@ hypoid:
       face: 0.5
     fillet_width: 0.1
     clamp_cut_faces: true
+    full_ring_correction: 0.5
     quadrature_order: 8
     pinion:
       support_radius_ratio: 0.6
@@ -117,14 +118,20 @@ hypoid:
     single_pair: false
     kkt_tolerance: 1.0e-08
     edge_share_threshold: 0.001
+  verify:
+    enabled: true
+    refinement: 1.5
+    load: 2000
+    tvms_tolerance: 0.03
+    reciprocity_tolerance: 0.01
 fourier:
-  meshing: spur
+  meshing: hypoid
   max_order: 12
   selection:
     rule: r2_threshold
     r2_threshold: 0.999
   kept_orders: [2, 8]
-  plot_loads: []
+  plot_loads: [500, 1000, 2000]
 dynamics:
   loads:
     spur: [105, 210, 315]
@@ -149,6 +156,7 @@ dynamics:
     lle: true
     lle_d0: 1.0e-06
     lle_settle: 50
+    linear_map: true
   classification:
     lle_tol: 0.005
     period_tol: 1.0e-06
@@ -189,6 +197,7 @@ dynamics:
         points: 24
       chunks: 4
       orders: [selected]
+      loads: lowest
   response:
     omega_h: [0.23, 0.9]
     order: 8

@@ -72,6 +72,7 @@ hypoid:
       face: 0.5
     fillet_width: 0.1
     clamp_cut_faces: true
+    full_ring_correction: 0.5
     quadrature_order: 6
     pinion:
       support_radius_ratio: 0.6
@@ -116,8 +117,10 @@ hypoid:
     single_pair: false
     kkt_tolerance: 1.0e-08
     edge_share_threshold: 0.001
+  verify:
+    enabled: false
 fourier:
-  meshing: spur
+  meshing: hypoid
   max_order: 5
   selection:
     rule: r2_threshold
@@ -127,7 +130,7 @@ fourier:
 dynamics:
   loads:
     spur: [105, 315]
-    hypoid: [500, 2000]
+    hypoid: [1000, 4000]
   backlash: 7.2e-05
   zeta: 0.06
   transient: 100
@@ -137,6 +140,7 @@ dynamics:
     atol: 1.0e-09
     lle: true
     lle_settle: 10
+    linear_map: true
   sweeps:
     omega:
       range:
@@ -144,7 +148,7 @@ dynamics:
         stop: 2.0
         points: 8
       chunks: 2
-      orders: [2, selected]
+      orders: [2, 5, selected]
     damping:
       range:
         start: 0.01
@@ -172,6 +176,7 @@ dynamics:
         points: 3
       chunks: 1
       orders: [selected]
+      loads: lowest
   response:
     omega_h: [0.23, 0.9]
     order: selected
