@@ -141,6 +141,14 @@ def test_linear_map_matches_integration_and_dop853(example):
     a = I.run(dm, M.static_equilibrium(dm), 60, 40, lle=True, lle_settle=10, linear_map=True)
     b = I.run(dm, M.static_equilibrium(dm), 60, 40, lle=True, lle_settle=10)
     assert a["map_periods"] == 100 and a["lle"] == pytest.approx(b["lle"], rel=1e-5)
+    # without backlash the field is linear everywhere: the map does every period and still
+    # records the deflection extremes of the sampled periods
+    lin = example.with_values(omega_h=0.9, half_backlash=0.0)
+    y0 = _settled(lin)
+    a = I.run(lin, y0, 5, 12, linear_map=True)
+    b = I.run(lin, y0, 5, 12)
+    assert a["map_periods"] == 17 and np.all(np.isfinite(a["delta_range"]))
+    np.testing.assert_allclose(a["delta_range"], b["delta_range"], rtol=1e-6)
     # loss of contact: the map stops, the integration locates the switching events
     dm = M.sdof(zeta=0.05, half_backlash=1.0, f0=0.1, omega_h=1.2, e_cos=[0.15], e_sin=[0.0],
                 k_cos=[0.1], k_sin=[0.05])

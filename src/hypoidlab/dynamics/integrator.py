@@ -618,6 +618,9 @@ def affine_iterate(phi, c, g, hv, y0, n_transient, n_sampled, y_max, lle, d0, ll
     dgrid = np.empty(m)
     slack_ref = -1.0   # dmin − jump at y_ref (negative: no reference yet)
     for k in range(total):
+        # without backlash (check False) the field is linear everywhere: the grid is evaluated only
+        # for the deflection extremes of the sampled periods
+        safe = True
         if check:
             # skip the grid when the reference's slack covers the change since it:
             # dmin(y) ≥ dmin_ref − gnorm Δ, jump(y) ≤ jump_ref + 2 gnorm Δ
@@ -625,41 +628,41 @@ def affine_iterate(phi, c, g, hv, y0, n_transient, n_sampled, y_max, lle, d0, ll
             for i in range(n):
                 dist += (y[i] - y_ref[i]) ** 2
             safe = slack_ref > 3.0 * gnorm * np.sqrt(dist)
-            if k >= n_transient or not safe:
-                dmin = np.inf
-                dmax = -np.inf
-                jmin = 0
-                jmax = 0
-                jump = 0.0
-                prev = 0.0
-                for j in range(m):
-                    d = hv[j]
-                    for i in range(n):
-                        d += g[j, i] * y[i]
-                    dgrid[j] = d
-                    if d < dmin:
-                        dmin, jmin = d, j
-                    if d > dmax:
-                        dmax, jmax = d, j
-                    if j > 0 and abs(d - prev) > jump:
-                        jump = abs(d - prev)
-                    prev = d
-                if not (dmin > jump):
-                    return k, ys_all, samples, dr, lle_sum, lle_count, STATUS_OK
-                if not safe:
-                    slack_ref = dmin - jump
-                    for i in range(n):
-                        y_ref[i] = y[i]
-                if k >= n_transient:
-                    # extremes between grid points: parabolic vertex of the three around them
-                    if dmin < dr[0]:
-                        jc = min(max(jmin, 1), m - 2)
-                        _, v = _parabola_vertex(dgrid[jc - 1], dgrid[jc], dgrid[jc + 1])
-                        dr[0] = min(dmin, v)
-                    if dmax > dr[1]:
-                        jc = min(max(jmax, 1), m - 2)
-                        _, v = _parabola_vertex(dgrid[jc - 1], dgrid[jc], dgrid[jc + 1])
-                        dr[1] = max(dmax, v)
+        if k >= n_transient or not safe:
+            dmin = np.inf
+            dmax = -np.inf
+            jmin = 0
+            jmax = 0
+            jump = 0.0
+            prev = 0.0
+            for j in range(m):
+                d = hv[j]
+                for i in range(n):
+                    d += g[j, i] * y[i]
+                dgrid[j] = d
+                if d < dmin:
+                    dmin, jmin = d, j
+                if d > dmax:
+                    dmax, jmax = d, j
+                if j > 0 and abs(d - prev) > jump:
+                    jump = abs(d - prev)
+                prev = d
+            if check and not (dmin > jump):
+                return k, ys_all, samples, dr, lle_sum, lle_count, STATUS_OK
+            if not safe:
+                slack_ref = dmin - jump
+                for i in range(n):
+                    y_ref[i] = y[i]
+            if k >= n_transient:
+                # extremes between grid points: parabolic vertex of the three around them
+                if dmin < dr[0]:
+                    jc = min(max(jmin, 1), m - 2)
+                    _, v = _parabola_vertex(dgrid[jc - 1], dgrid[jc], dgrid[jc + 1])
+                    dr[0] = min(dmin, v)
+                if dmax > dr[1]:
+                    jc = min(max(jmax, 1), m - 2)
+                    _, v = _parabola_vertex(dgrid[jc - 1], dgrid[jc], dgrid[jc + 1])
+                    dr[1] = max(dmax, v)
         for i in range(n):
             acc = c[i]
             for j in range(n):
