@@ -11,7 +11,7 @@ from hypoidlab.config import ConfigError
 from hypoidlab.geometry.hypoid import machine as M
 from hypoidlab.geometry.hypoid import surfaces as S
 from hypoidlab.geometry.hypoid.blank import design_blank, load_case
-from hypoidlab.geometry.hypoid.generation import Blade, GenerationError, meshing_residual
+from hypoidlab.geometry.hypoid.generation import Blade, GenerationError, cone_distance, meshing_residual
 
 CASES = Path(__file__).resolve().parents[1] / "config" / "cases"
 F3 = CASES / "iso23509_F3_hypoid.yaml"
@@ -184,3 +184,95 @@ def test_explicit_case_summary_reproduces_generator(f3):
     with pytest.raises(ConfigError, match="point_radius"):
         validate({"pinion": {"method": "explicit", "explicit": {"drive": dict(case, point_radius=-1.0),
                                                                  "coast": case}}}, "hypoid_settings")
+
+
+@pytest.fixture(scope="module")
+def truck():
+    return M.pair_geometry(design_blank(load_case(TRUCK)))
+
+
+@pytest.mark.parametrize("side", M.SIDES)
+def test_root_fillets_gear_formate_and_pinion_generated(truck, side):
+    """Both fillets: C1 junction with the flank grid, meshing residual, the gear fillet is the cutter's
+    edge torus (radius r_e exactly), the generated pinion fillet is concave and never more curved
+    than the pinion cutter's edge radius (an envelope touches its tool from outside), and its end
+    keeps the clearance from the gear face cone, i.e. lies on the blank's pinion root cone up to
+    the blank's own clearance variation."""
+    pair, r_e = truck, 1.0e-3
+    g = M.formate_gear_generator(pair, side, edge_radius=0.3e-3)
+    p = M.mismatch_cutter(M.conjugate_pinion_generator(pair, g, side), 2e-3, a_p=-1.0)
+    clearance = pair.pinion.h_fm - pair.gear.h_am
+    gg, Xg, _ = S.flank_grid(g, pair.gear, "gear", side, 9, 11)
+    gp, Xp, _ = S.flank_grid(p, pair.pinion, "pinion", side, 9, 11, u1=0.97, root_lift=clearance)
+    pf = M.pinion_fillet_generator(pair, p, side, r_e)
+    # the working flank lies on the blade part of the ball-tipped cutter (q = s - s_c(theta) < 0)
+    q = Xp[..., 0] - pf.blade.spine(Xp[..., 1])
+    assert np.all(q < 0)
+    a, b = p.work_point(Xp[..., 0], Xp[..., 1], Xp[..., 2]), pf.work_point(q, Xp[..., 1], Xp[..., 2])
+    assert np.allclose(a[0], b[0], rtol=0, atol=1e-15) and np.allclose(a[1], b[1], rtol=0, atol=1e-12)
+    fg = S.fillet_grid(g, pair.gear, Xg[0], gg.v)
+    fp = S.fillet_grid(pf, pair.pinion, Xp[0], gp.v, rows=(3, 17))
+    for fil, grid in ((fg, gg), (fp, gp)):
+        # C1 at the junction line: positions and unit normals continuous
+        assert np.max(np.linalg.norm(fil["position"][0] - grid.position[0], axis=-1)) < 1e-9
+        assert np.max(np.linalg.norm(fil["normal"][0] - grid.normal[0], axis=-1)) < 1e-9
+        # the rows on the blade-line extension descend toward the root (near the slot bottom the
+        # surface turns tangent to it and its height along the profile line is no longer monotone)
+        assert np.all(np.diff(fil["h"][fil["u"] <= 0.5], axis=0) < 0)
+    assert np.max(meshing_residual(pf, fp["params"])) <= 1e-9
+    # C1 across the start of the pinion's edge ball (blade -> ball), through the envelope
+    i = int(np.argmin(np.abs(fp["u"] - 0.5)))
+    x = fp["params"][i]
+    assert np.all(x[:, 0] == 0.0)
+    r_lo, n_lo = pf.work_point(x[:, 0] - 1e-12, x[:, 1], x[:, 2])
+    r_hi, n_hi = pf.work_point(x[:, 0] + 1e-12, x[:, 1], x[:, 2])
+    assert np.max(np.linalg.norm(r_hi - r_lo, axis=-1)) < 1e-11
+    assert np.max(np.linalg.norm(n_hi - n_lo, axis=-1)) < 1e-9
+    # gear (formate): the fillet nodes lie on the cutter's edge torus, radius r_e exactly
+    arc = fg["u"] >= 0.5
+    T = g.T_cradle_cutter
+    rc = (fg["position"][arc] - T[:3, 3]) @ T[:3, :3]
+    nc = fg["normal"][arc] @ T[:3, :3]
+    rho_c, zeta_c, _, _ = g.blade._edge()
+    d = np.stack([np.hypot(rc[..., 0], rc[..., 1]) - rho_c, rc[..., 2] - zeta_c], -1)
+    assert np.allclose(np.linalg.norm(d, axis=-1), 0.3e-3, rtol=0, atol=1e-12)
+    n_rz = np.stack([(nc[..., 0] * rc[..., 0] + nc[..., 1] * rc[..., 1]) / np.hypot(rc[..., 0], rc[..., 1]),
+                     nc[..., 2]], -1)
+    assert np.allclose(-d / 0.3e-3, n_rz, atol=1e-9)
+    assert np.max(np.abs(rc[fg["u"][arc] == 1.0][..., 2])) < 1e-12  # ends on the cutter tip plane
+    assert np.all(fg["h"][-1] - fg["h_root"] >= -1e-9)  # slot bottom on or above the root cone
+    # pinion (generated): normal curvature along the fillet rows concave, radius >= r_e
+    arc = fp["u"] >= 0.5
+    dr, dn = np.diff(fp["position"][arc], axis=0), np.diff(fp["normal"][arc], axis=0)
+    kr = -(dr * dn).sum(-1) / (dr * dr).sum(-1) * r_e
+    assert np.all(kr > 0) and np.all(kr <= 1.0), (kr.min(), kr.max())
+    # the generated slot bottom keeps the clearance c of P from the gear face cone all along the face
+    # (the top of the generating tooth is the displaced gear face cone); the blank's pinion root
+    # cone is deeper by the blank's own clearance variation, the smallest distance of its root
+    # circles from the gear face cone (pair frame, pinion axis X) minus c
+    off = fp["h"][-1] - fp["h_root"]
+    pb, gb = pair.pinion, pair.gear
+    Q, nu = S._profile_lines(pb, gp.v)
+    th = np.linspace(-np.pi, np.pi, 4001)
+    clr = np.empty(gp.v.size)
+    for j in range(gp.v.size):
+        z, R = Q[j] + S._cone_hit(Q[j], nu, pb.z_root_apex, pb.delta_f) * nu
+        pts = np.stack([z + 0 * th, R * np.cos(th), pair.o1[2] + R * np.sin(th)], -1)
+        clr[j] = cone_distance(pts, np.array([0.0, gb.z_face_apex, 0.0]), np.array([0.0, 1.0, 0.0]),
+                               gb.delta_a)[0].min()
+    c = pb.h_fm - gb.h_am
+    assert abs(clr[np.argmin(np.abs(gp.v))] - c) < 5e-6  # the blank: clearance c at P
+    assert np.max(np.abs(off - (clr - c))) < 5e-6, (off, clr - c)
+
+
+def test_pinion_edge_radius_too_large_is_reported(truck):
+    alpha = {s: M.formate_gear_generator(truck, s).blade.alpha for s in M.SIDES}
+    flat = M.check_pinion_edge_radius(truck, alpha, 1.0e-3)
+    assert 0 < flat < M.pinion_root_slot_width(truck, alpha)
+    with pytest.raises(ConfigError, match=r"machine_settings\.pinion\.edge_radius = 3 mm .*allowed range"):
+        M.check_pinion_edge_radius(truck, alpha, 3.0e-3)
+    g = M.formate_gear_generator(truck, "drive")
+    p = M.conjugate_pinion_generator(truck, g, "drive")
+    # an edge ball larger than the whole tooth does not fit between the blade line and the top cone
+    with pytest.raises(ConfigError, match=r"machine_settings\.pinion\.edge_radius"):
+        M.pinion_fillet_generator(truck, p, "drive", 0.05)

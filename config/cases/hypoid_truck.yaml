@@ -66,6 +66,10 @@ gear_body:                # ring gear bolted to the differential case flange (mm
 machine_settings:
   pinion:
     synthesize_sides: [drive, coast]
+    # Pinion cutter blade edge radius (mm), generating the pinion root fillet: about 0.15 m_mn
+    # (m_mn = 6.89 mm), the usual 1.0 mm of face-mill blades for this module. Upper limit from the
+    # point width (mean normal slot width at the pinion root, 3.1 mm): 2.3 mm.
+    edge_radius: 1.0
 design_targets:
   # Mean contact point on the gear flank (docs/hypoid_geometry.md, Method 3): face = fraction of
   # the face width from the toe (0) to the heel (1) along the pitch generatrix; profile = fraction

@@ -27,6 +27,19 @@ properties:
     default: {}
     description: pinion (generated) settings
     properties:
+      edge_radius:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 0.3
+        description: >
+          blade edge (tip) radius r_e of the pinion cutter (mm): the rolling-ball edge joining the
+          generating blade to the top of the generating tooth at the pinion root, which generates
+          the pinion root fillet (its envelope over the roll, docs/hypoid_geometry.md Method 5). It
+          must fit the pinion's point width (the mean normal slot width at the root W):
+          r_e times the sum over the two flanks of (1 - sin a)/cos a < W (ConfigError naming this
+          key otherwise); where the fillet would reach the working-flank grid no pinion fillet
+          grid is written (status attribute of the surfaces artefact)
       method:
         type: string
         enum: [synthesis, conjugate, explicit]

@@ -33,7 +33,7 @@ rule surfaces:
     input:
         case=config["hypoid"]["case"],
         settings=rules.machine_settings.output[0],
-        schema=schema("hypoid_geometry"),
+        schema=[schema("hypoid_settings"), schema("hypoid_geometry")],
         code=src(*_HYPOID_GEOMETRY_CODE, "contact/separation.py", "stages/surfaces.py"),
     output:
         f"{R}/hypoid/surfaces.nc",

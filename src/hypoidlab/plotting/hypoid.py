@@ -12,25 +12,30 @@ from .style import DOUBLE_COLUMN, SINGLE_COLUMN, TO_ARCSEC, TO_MICROMETRE, TO_MI
 SIDES = ("drive", "coast")
 
 
-def _to_pair(surf, member, side):
-    pos = surf[f"{member}_{side}_position"].values
+def _to_pair(surf, member, side, what="position"):
+    pos = surf[f"{member}_{side}_{what}"].values
     M = surf[f"{member}_{side}_mount"].values
     c = surf[f"{member}_{side}_centre"].values
     return pos @ M.T + c
 
 
 def surfaces_3d(surf, side: str = "drive"):
-    """Pinion and gear flank grids of ``side`` in the pair frame (mm)."""
+    """Pinion and gear flank grids of ``side`` in the pair frame (mm), with the root fillet grids
+    (``{member}_{side}_fillet_position``, darker) where the artefact has them."""
     fig = plt.figure(figsize=(SINGLE_COLUMN * 1.4, SINGLE_COLUMN * 1.2))
     ax = fig.add_subplot(projection="3d")
-    for member, color in (("pinion", "tab:blue"), ("gear", "tab:orange")):
+    for member, color, dark in (("pinion", "tab:blue", "navy"), ("gear", "tab:orange", "saddlebrown")):
         p = _to_pair(surf, member, side) * TO_MILLIMETRE
         ax.plot_surface(p[..., 0], p[..., 1], p[..., 2], color=color, alpha=0.7, linewidth=0.2,
                         edgecolor="k", label=member)
+        if f"{member}_{side}_fillet_position" in surf:
+            f = _to_pair(surf, member, side, "fillet_position") * TO_MILLIMETRE
+            ax.plot_surface(f[..., 0], f[..., 1], f[..., 2], color=dark, alpha=0.7, linewidth=0.2,
+                            edgecolor="k")
     ax.set_xlabel("X (mm)")
     ax.set_ylabel("Y (mm)")
     ax.set_zlabel("Z (mm)")
-    ax.set_title(f"{side} flanks, tooth 0 (pinion blue, gear orange)")
+    ax.set_title(f"{side} flanks, tooth 0\n(pinion blue, gear orange, root fillets dark)")
     return fig
 
 

@@ -38,6 +38,11 @@ def run(args):
 
     params = stage_params(args, "hypoid_geometry")
     case, _, pair, settings = load_pair(args.case)
+    # the pinion blade edge radius must fit the point width (fails before the synthesis)
+    from ..geometry.hypoid.machine import SIDES, check_pinion_edge_radius, formate_gear_generator
+
+    check_pinion_edge_radius(pair, {s: formate_gear_generator(pair, s).blade.alpha for s in SIDES},
+                             settings["pinion"]["edge_radius"] * 1e-3)
     design = design_settings(pair, settings, case.get("design_targets"),
                              iterations=params["synthesis_iterations"],
                              pinion_top=params["pinion_top_fraction"])

@@ -15,6 +15,10 @@ manufactured by Gleason face milling / face hobbing", ASME J. Mech. Des. 128 (20
   arc length from the end of the edge arc (s < 0 on the arc). The surface point at blade
   rotation θ is r_c = (ρ cos θ, ρ sin θ, ζ), the normal n_c = (n_ρ cos θ, n_ρ sin θ, n_ζ) points
   out of the cut material into the slot (n = (−σ cos α, sin α) on the straight part).
+* **Ball tip** (:class:`BallTip`): when the cutter surface stands for the mating gear tooth (virtual
+  generator of a pinion), the blade line is extended toward the pinion root and joined to the
+  generating tooth's top surface — a cone about the cradle (gear) axis — by a rolling-ball blend
+  of radius r_e: the edge radius of the real pinion cutter, which cuts the pinion root fillet.
 * **Generator** (machine frame S_m). The cradle turns by ψ about z_m (right hand); the cutter is
   fixed on the cradle with pose ``T_cradle_cutter`` (4x4, at ψ = 0). The work turns about its
   body z axis (through ``work_origin``, direction ``work_R[:, 2]``) by the roll
@@ -134,6 +138,127 @@ class Blade:
         r = np.stack([rho * c, rho * sn, zeta + 0 * c], axis=-1)
         n = np.stack([nr * c, nr * sn, nz + 0 * c], axis=-1)
         return r, n
+
+
+def cone_distance(x, apex, axis, angle):
+    """Signed distance d = −z' sin δ + R' cos δ of points x (…, 3) from the cone of revolution
+    (apex, unit axis, half-angle δ; z' along the axis from the apex, R' from the axis; d > 0
+    outside) and its unit gradient −sin δ a + cos δ e_R'. Exact for points whose foot on the
+    cone's generatrix lies on the apex's far side (the tooth region)."""
+    w = x - apex
+    z = w @ axis
+    rv = w - z[..., None] * axis
+    R = np.linalg.norm(rv, axis=-1)
+    sd, cd = np.sin(angle), np.cos(angle)
+    return -z * sd + R * cd, -sd * axis + cd * rv / R[..., None]
+
+
+@dataclass(frozen=True)
+class BallTip:
+    """Blade extended by a rolling-ball blend of radius ``r_e`` into a top cone (cutter frame, m).
+
+    The surface parameter is q: q ≤ 0 on the blade surface of ``base`` at s = s_c(θ) + q, where
+    s_c(θ) is the blade parameter at which the ball touches the blade; q ∈ [0, 1] on the ball,
+    from the blade (q = 0) to the top cone (q = 1). The top surface is the cone of revolution
+    about ``axis`` through ``apex`` with half-angle ``angle`` (generatrix at ``angle`` from the
+    axis), displaced by ``offset`` along its outward normal; with the signed distance
+    d(x) = −z' sin δ + R' cos δ (z' along the axis from the apex, R' from the axis) it is
+    d = ``offset``. The ball's centre (spine) lies at r_e inside both surfaces: at
+    P(s) − r_e n(s) on the blade's axial profile, revolved by θ, with d = offset − r_e (Newton in
+    s per θ). The ball touches the blade along n_b (blade normal at s_c) and the cone along
+    n_k = ∇d; both are normal to the spine, so the blend's normal n(q) = slerp(n_b, n_k; q) and
+    its point c + r_e n(q) lie on the ball's characteristic circle (canal surface, rolling-ball
+    blend: Hoschek & Lasser, *Fundamentals of Computer Aided Geometric Design*, 1993). Normals
+    point out of the generating material (as the blade's n_c). Only ``surface`` is provided: the
+    envelope and the work points follow from :class:`Generator` unchanged.
+    """
+
+    base: Blade
+    r_e: float
+    apex: np.ndarray
+    axis: np.ndarray
+    angle: float
+    offset: float
+
+    def __post_init__(self):
+        if not self.r_e > 0:
+            raise GenerationError(f"ball tip radius r_e = {self.r_e} m must be > 0")
+        from scipy.optimize import brentq
+
+        def g(s):
+            return float(self._gap(np.array(s), np.array(0.0)))
+
+        lo = max(self.base.s_min(), 0.0)
+        hi = lo + 0.2  # 200 mm of blade: far beyond any tooth depth
+        if not g(lo) < 0.0 < g(hi):
+            raise GenerationError(f"ball tip: a ball of radius {self.r_e * 1e3:.3f} mm does not fit between "
+                                  "the blade line and the top cone above the blade's lower end")
+        object.__setattr__(self, "_s0", brentq(g, lo, hi, xtol=1e-15))
+
+    @property
+    def sigma(self):
+        return self.base.sigma
+
+    def cone_distance(self, x):
+        """Signed distance d (outward) of points (…, 3) from the cone and its gradient (unit)."""
+        return cone_distance(x, self.apex, self.axis, self.angle)
+
+    def _centre(self, s, theta):
+        rho, zeta, nr, nz = self.base.profile(s)
+        rc, zc = rho - self.r_e * nr, zeta - self.r_e * nz
+        return np.stack([rc * np.cos(theta), rc * np.sin(theta), zc + 0.0 * theta], axis=-1)
+
+    def _gap(self, s, theta):
+        return self.cone_distance(self._centre(s, theta))[0] - (self.offset - self.r_e)
+
+    def spine(self, theta):
+        """Blade parameter s_c(θ) where the ball touches the blade (Newton, |gap| ≤ 1e-13 m)."""
+        theta = np.asarray(theta, dtype=float)
+        s = np.full(theta.shape, self._s0)
+        h = 1e-7
+        for _ in range(30):
+            f = self._gap(s, theta)
+            if np.all(np.abs(f) <= 1e-13):
+                return s
+            fp = (self._gap(s + h, theta) - f) / h
+            s = s - f / fp
+        raise GenerationError("ball tip: the spine of the edge ball did not converge")
+
+    def sharp_corner(self, theta):
+        """Blade parameter where the blade line itself meets the top cone (no ball)."""
+        theta = np.asarray(theta, dtype=float)
+        s = np.full(theta.shape, self._s0)
+        h = 1e-7
+
+        def gap(s):
+            r, _ = self.base.surface(s, theta)
+            return self.cone_distance(r)[0] - self.offset
+
+        for _ in range(30):
+            f = gap(s)
+            if np.all(np.abs(f) <= 1e-13):
+                return s
+            s = s - f / ((gap(s + h) - f) / h)
+        raise GenerationError("ball tip: the blade line does not meet the top cone")
+
+    def surface(self, q, theta):
+        """Cutter-frame points (…, 3) and unit normals (…, 3) at (q, θ), see the class docstring."""
+        q, theta = np.broadcast_arrays(np.asarray(q, dtype=float), np.asarray(theta, dtype=float))
+        s_c = self.spine(theta)
+        r_l, n_l = self.base.surface(s_c + np.minimum(q, 0.0), theta)
+        _, n_b = self.base.surface(s_c, theta)
+        c = self._centre(s_c, theta)
+        _, n_k = self.cone_distance(c)
+        t = np.clip(q, 0.0, 1.0)[..., None]
+        w = np.arccos(np.clip((n_b * n_k).sum(-1), -1.0, 1.0))[..., None]
+        sw = np.sin(w)
+        small = sw < 1e-12
+        a = np.where(small, 1.0 - t, np.sin((1.0 - t) * w) / np.where(small, 1.0, sw))
+        b = np.where(small, t, np.sin(t * w) / np.where(small, 1.0, sw))
+        n = a * n_b + b * n_k
+        n = n / np.linalg.norm(n, axis=-1, keepdims=True)
+        on_line = (q <= 0.0)[..., None]
+        return np.where(on_line, r_l, c + self.r_e * n), np.where(on_line, n_l, n)
 
 
 def _rot(axis: np.ndarray, angle) -> np.ndarray:

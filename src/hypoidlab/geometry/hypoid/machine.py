@@ -36,7 +36,7 @@ from dataclasses import asdict, dataclass, replace
 import numpy as np
 
 from ...config import ConfigError
-from .generation import Blade, GenerationError, Generator
+from .generation import BallTip, Blade, GenerationError, Generator, cone_distance
 
 SIDES = ("drive", "coast")
 
@@ -472,6 +472,78 @@ def mismatch_cutter(gen: Generator, d_radius: float, a_p: float = 0.0) -> Genera
     if blade.r_t <= 0:
         raise ConfigError("pinion cutter radius after mismatch <= 0")
     return replace(gen, blade=blade, T_cradle_cutter=T, meta=meta)
+
+
+def pinion_root_slot_width(pair: PairGeometry, alpha: dict) -> float:
+    """Mean normal slot width of the pinion at its root (m): the point width of the pinion cutter,
+    W = π m_mn − s_mn1 − h_fm1 (tan α_D + tan α_C) (straight-sided normal profile from the pitch
+    line to the root, the usual point-width relation of face-mill cutters, cf. Stadtfeld, *Handbook
+    of Bevel and Hypoid Gears*, 1993; ``alpha`` = blade angles per side)."""
+    pb = pair.pinion
+    return float(np.pi * pair.m_n - pb.s_mn - pb.h_fm * (np.tan(alpha["drive"]) + np.tan(alpha["coast"])))
+
+
+def check_pinion_edge_radius(pair: PairGeometry, alpha: dict, edge_radius: float) -> float:
+    """Raise :class:`ConfigError` when the pinion blade edge radius (m) does not fit the point
+    width: the two edge radii, tangent to the top of the generating tooth at r_e (1 − sin α)/cos α
+    from the sharp corners of the drive and coast blades (an arc inscribed in the corner of angle
+    90° + α), must leave a positive flat. Returns the flat (m)."""
+    W = pinion_root_slot_width(pair, alpha)
+    need = sum(edge_radius * (1.0 - np.sin(a)) / np.cos(a) for a in alpha.values())
+    if not edge_radius > 0:
+        raise ConfigError(f"machine_settings.pinion.edge_radius = {edge_radius * 1e3:.4g} mm: must be > 0")
+    if need >= W:
+        r_max = W / sum((1.0 - np.sin(a)) / np.cos(a) for a in alpha.values())
+        raise ConfigError(f"machine_settings.pinion.edge_radius = {edge_radius * 1e3:.4g} mm is too large "
+                          f"for the pinion slot: the edge arcs need {need * 1e3:.3f} mm of the point width "
+                          f"{W * 1e3:.3f} mm (allowed range (0, {r_max * 1e3:.3f}) mm)")
+    return float(W - need)
+
+
+def pinion_root_point(pair: PairGeometry, gen: Generator, side: str) -> np.ndarray:
+    """Machine-frame point (m) of the blank's pinion root cone under the calculation point: on the
+    pinion profile line through P (projected tooth plane, normal to the pitch generatrix), in the
+    axial plane of P, at the assembly pose (zero roll) of a pinion virtual generator."""
+    pb = pair.pinion
+    P_b = _inv4(body_pose(pair, "pinion", side)) @ np.append(pair.P, 1.0)
+    nu = np.array([-np.sin(pb.delta), np.cos(pb.delta)])
+    d = np.array([np.cos(pb.delta_f), np.sin(pb.delta_f)])
+    Q = np.array([pb.z_m, pb.r_m])
+    h = np.linalg.solve(np.array([[nu[0], -d[0]], [nu[1], -d[1]]]), np.array([pb.z_root_apex, 0.0]) - Q)[0]
+    z, R = Q + h * nu
+    th = np.arctan2(P_b[1], P_b[0])
+    return gen.work_origin + gen.work_R @ np.array([R * np.cos(th), R * np.sin(th), z])
+
+
+def pinion_fillet_generator(pair: PairGeometry, gen: Generator, side: str, edge_radius: float) -> Generator:
+    """The pinion virtual generator with the tip of the real pinion cutter blade (``BallTip``).
+
+    The generating tooth is the gear tooth of the virtual generator (cradle = gear): its flank is
+    the blade surface, extended toward the pinion root; its top is the gear face cone displaced
+    outward by the clearance (a cone about the cradle axis with the face angle δ_a2) through the
+    blank's pinion root-cone point under P (:func:`pinion_root_point`): turning with the cradle
+    about the gear axis it is invariant, and its envelope on the pinion is the pinion root (the
+    blank's pinion root cone is laid at the clearance from the gear face cone, ISO 23509).
+    Blade and top are joined by a rolling-ball blend of radius ``edge_radius`` (m), the pinion
+    cutter's edge radius. The working flank is the same blade (q ≤ 0 is the blade surface)."""
+    if not gen.generated or gen.normal_sign != -1:
+        raise GenerationError("pinion_fillet_generator needs a pinion virtual generator (normal sign -1)")
+    T = gen.T_cradle_cutter
+    Rc, oc = T[:3, :3], T[:3, 3]
+    # cone about the cradle axis (machine z through the machine origin, = the gear axis) with the
+    # gear face angle; a cone displaced along its axis is a parallel cone, so the apex may be any
+    # point of the axis and the offset places it through the root point, whatever the frame origin
+    apex = Rc.T @ (np.zeros(3) - oc)
+    axis = Rc.T @ np.array([0.0, 0.0, 1.0])
+    offset = float(cone_distance(Rc.T @ (pinion_root_point(pair, gen, side) - oc), apex, axis,
+                                 pair.gear.delta_a)[0])
+    key = "machine_settings.pinion.edge_radius"
+    try:
+        tip = BallTip(base=gen.blade, r_e=float(edge_radius), apex=apex, axis=axis, angle=pair.gear.delta_a,
+                      offset=offset)
+    except GenerationError as exc:
+        raise ConfigError(f"{key} = {edge_radius * 1e3:.4g} mm ({side}): {exc}") from exc
+    return replace(gen, blade=tip)
 
 
 # --------------------------------------------------------------------------------------------

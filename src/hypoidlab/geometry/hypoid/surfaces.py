@@ -14,6 +14,9 @@ about body +y) with exact positions and normals, tributary areas and finite-diff
 curvatures. Errors: an undercut flank (the generated surface folds: the orientation of
 r_u × r_v relative to n changes sign, Litvin & Fuentes §6.3-6.4) or pointed teeth (the drive and
 coast flanks cross below the face cone) raise :class:`GenerationError`.
+
+The root fillets below the flank grids (the gear's formate copy of its blade edge radius, the
+pinion's envelope of its cutter's tip edge arc) are separate grids, :func:`fillet_grid`.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..grid import FlankGrid, principal_curvatures, tributary_area
-from .generation import GenerationError, Generator, newton, surface_point_at
+from .generation import BallTip, GenerationError, Generator, newton, surface_point_at
 from .machine import MemberBlank
 
 #: default top row of the pinion flank grid (config ``hypoid.geometry.pinion_top_fraction``): the
@@ -158,8 +161,9 @@ def flank_grid(gen: Generator, mb: MemberBlank, member: str, side: str, nu: int,
     reaches; if the envelope is singular there (the generating cone extended beyond the gear's
     tip cannot cut that region), the lower boundary is raised by 5 % of ``depth_for_lift`` up to
     ``max_lifts`` times and the lift used is returned (the real pinion cutter's tip cuts the
-    region below: that fillet is not modelled). Each retry also moves the top row down by 1 %
-    of the depth and shrinks the face width by 2 % (envelope singular near the tip corners).
+    region below: its fillet is sampled separately by :func:`fillet_grid`). Each retry also moves
+    the top row down by 1 % of the depth and shrinks the face width by 2 % (envelope singular near
+    the tip corners).
     """
     toe, heel = width if width is not None else (mb.b_toe, mb.b_heel)
     for attempt in range(max_lifts + 1):
@@ -218,3 +222,104 @@ def flank_bounds(gen: Generator, mb: MemberBlank, nv: int = 31, u0: float = 0.03
     _, _, _, v, hlo, hfa = projected_nodes(mb, 2, nv, u0=u0, u1=u1,
                                            gen=None if gen.generated else gen, root_lift=root_lift)
     return {"v": v, "h_low": hlo + u0 * (hfa - hlo), "h_top": hlo + u1 * (hfa - hlo)}
+
+
+class SlotBottomError(GenerationError):
+    """The working flank of a generated member reaches below the slot bottom cut by its blade tip, or
+    into the fillet of its edge radius (the flank grid's lower boundary is set by the mating tip)."""
+
+
+#: rows of a fillet grid: on the blade-line extension below the flank grid (including the junction
+#: row) and on the edge arc (including its end on the slot bottom); the arc-start row is shared
+FILLET_ROWS = (5, 9)
+
+
+def fillet_grid(gen: Generator, mb: MemberBlank, X_low: np.ndarray, v: np.ndarray,
+                rows: tuple[int, int] = FILLET_ROWS, what: str = "fillet") -> dict:
+    """Root fillet of one flank, sampled column by column of the flank grid (same v = L).
+
+    Rows run in the surface parameter from the flank grid's lowest row (``X_low`` (nv, 2|3), its
+    surface parameters: the junction, u = 0) along the blade line to the start of the edge radius
+    (u = 0.5) and over it to its end on the slot bottom (u = 1). Formate gear: the edge arc of the
+    gear blade (blade parameter s from 0 down to ``Blade.s_min``), the fillet is the cutter-surface
+    copy. Generated pinion: the ball tip of the pinion cutter (``generation.BallTip``, parameter q
+    from q_low < 0 on the blade to 0 at the ball and 1 on the top cone), every node an envelope
+    point of the cutter family. Each node (parameter fixed) solves, by Newton's method, the
+    position on the profile line of its column (projected tooth plane) and, for a generated
+    member, the equation of meshing (Litvin & Fuentes 2004 §6.1), marching down the rows from the
+    junction with step halving.
+
+    Returns {"u", "s" (nf, nv: s or q), "params" (nf, nv, 3), "position", "normal" (nf, nv, 3), "h"
+    (nf, nv, height along the profile line from the pitch-cone point), "h_root" (nv, root cone)}.
+    """
+    bl = gen.blade
+    if gen.generated:
+        if not isinstance(bl, BallTip):
+            raise GenerationError(f"{what}: the generated blade has no tip (machine.pinion_fillet_generator)")
+        s_arc, s_end = 0.0, 1.0
+    else:
+        if bl.r_e <= 0:
+            raise GenerationError(f"{what}: the formate blade has no edge radius")
+        s_arc, s_end = 0.0, bl.s_min()
+    n_line, n_arc = rows
+    u = np.concatenate([np.linspace(0.0, 0.5, n_line), np.linspace(0.5, 1.0, n_arc)[1:]])
+    s_low = np.asarray(X_low[:, 0], dtype=float)
+    if gen.generated:  # ball-tip parameter q of the junction: q = s − s_c(θ) on the blade
+        s_low = s_low - bl.spine(X_low[:, 1])
+    bad = (s_low - s_arc) * (s_end - s_arc) >= 0
+    if np.any(bad):
+        j = int(np.argmax(bad))
+        if gen.generated and bl.sharp_corner(X_low[j, 1]) <= X_low[j, 0]:
+            raise SlotBottomError(f"{what}: at L = {v[j] * 1e3:.2f} mm the lowest row of the working "
+                                  "flank lies below the slot bottom cut by the blade tip even without an "
+                                  "edge radius")
+        err = SlotBottomError if gen.generated else GenerationError
+        raise err(f"{what}: the edge arc reaches above the lowest row of the working flank at "
+                  f"L = {v[j] * 1e3:.2f} mm (edge radius too large for the depth below the flank)")
+    frac_line = np.clip(u / 0.5, 0.0, 1.0)
+    frac_arc = np.clip((u - 0.5) / 0.5, 0.0, 1.0)
+    S = np.where(u[:, None] <= 0.5, s_low[None, :] + (s_arc - s_low[None, :]) * frac_line[:, None],
+                 s_arc + (s_end - s_arc) * frac_arc[:, None])
+    S[0] = s_low
+    Q, nu_ = _profile_lines(mb, v)
+    n = 2 if gen.generated else 1
+
+    def point(s, x):
+        psi = x[..., 1] if gen.generated else 0.0 * x[..., 0]
+        return gen.work_point(s, x[..., 0], psi)
+
+    def fun(x, s):
+        rb, _ = point(s, x)
+        d = np.stack([rb[..., 2], np.hypot(rb[..., 0], rb[..., 1])], axis=-1) - Q
+        res = [d[..., 0] * nu_[1] - d[..., 1] * nu_[0]]
+        if gen.generated:
+            f, vn = gen.meshing(s, x[..., 0], x[..., 1])
+            res.append(f / vn * mb.r_m)
+        return np.stack(res, axis=-1)
+
+    def solve(s, x0):
+        return newton(lambda y: fun(y, s), x0, tol=1e-10 * mb.r_m, steps=np.array([1e-9, 1e-9])[:n],
+                      max_step=np.array([0.05, 0.05])[:n], what=what)
+
+    def step(s0, x0, s1, depth=0):
+        try:
+            return solve(s1, x0)
+        except GenerationError:
+            if depth >= 6:
+                raise
+            sm = 0.5 * (s0 + s1)
+            return step(sm, step(s0, x0, sm, depth + 1), s1, depth + 1)
+
+    X = np.empty((u.size, v.size, n))
+    x = np.asarray(X_low[:, 1:1 + n], dtype=float)
+    X[0] = x = solve(S[0], x)
+    for i in range(1, u.size):
+        X[i] = x = step(S[i - 1], x, S[i])
+    pos, nor = point(S, X)
+    zR = np.stack([pos[..., 2], np.hypot(pos[..., 0], pos[..., 1])], axis=-1)
+    h = ((zR - Q) * nu_).sum(-1)
+    h_root = np.array([_cone_hit(Q[j], nu_, mb.z_root_apex, mb.delta_f) for j in range(v.size)])
+    full = np.concatenate([S[..., None], X], axis=-1) if gen.generated else \
+        np.concatenate([S[..., None], X, 0.0 * X], axis=-1)
+    check_regular(pos, nor, u, v, what)
+    return {"u": u, "s": S, "params": full, "position": pos, "normal": nor, "h": h, "h_root": h_root}
