@@ -83,12 +83,15 @@ hypoid:
       bore_ratio: 0.75
       full_ring: false
   geometry:
+    # LTCA contact grids, 41 x 61 nodes (profile x face): the grid-convergence study in
+    # docs/ltca_hypoid.md (21 x 31 ... 61 x 91) shows a first-order cell-size error, +11 % mean TVMS
+    # at 2000 N m on 21 x 31, +5 % here, against the extrapolation to zero cell size
     gear_grid:
-      nu: 21
-      nv: 31
+      nu: 41
+      nv: 61
     pinion_grid:
-      nu: 21
-      nv: 31
+      nu: 41
+      nv: 61
     root_margin: 0.03
     synthesis_iterations: 3
     tca:
