@@ -3,7 +3,7 @@ description: >
   Section 'hypoid: verify:': FE mesh-convergence and reciprocity check of the hypoid member
   compliances (docs/compliance_hypoid.md). The compliance of both members is recomputed with every
   element count of 'hypoid: fe: mesh' times 'refinement', the LTCA is run at the single gear torque
-  'load' on the base and on the refined compliances, and the stage hypoid-verify compares the mean
+  'load' (one of 'hypoid: ltca: loads') on the refined compliances, and the stage hypoid-verify compares the mean
   TVMS and reports the Maxwell–Betti reciprocity of every influence matrix. The acceptance limits
   can only be tightened here, never loosened (their maxima are the limits of the study).
 type: object

@@ -1,9 +1,16 @@
 # Hypoid FE compliance check (docs/compliance_hypoid.md): both members' compliance on the refined
 # mesh (every element count x hypoid.verify.refinement), the LTCA at the single gear torque
-# hypoid.verify.load on the base and on the refined compliances, and the verification artefact
-# (DOF, TVMS change, Maxwell-Betti reciprocity). Only in the study DAG: the coarse configuration
-# sets hypoid.verify.enabled false and HYPOID_VERIFY_TARGETS is then empty.
+# hypoid.verify.load on the refined compliances (the base level is that load case of the study's
+# own meshing artefact), and the verification artefact (DOF, TVMS change, Maxwell-Betti
+# reciprocity). Only in the study DAG: the coarse configuration sets hypoid.verify.enabled false
+# and HYPOID_VERIFY_TARGETS is then empty.
 HYPOID_VERIFY = config["hypoid"].get("verify", {})
+if HYPOID_VERIFY.get("enabled", False) and not any(
+        abs(float(v) - float(HYPOID_VERIFY.get("load", 2000.0))) <= 1e-6 * float(v)
+        for v in config["hypoid"]["ltca"]["loads"]):
+    raise ValueError(f"config hypoid.verify.load = {HYPOID_VERIFY.get('load', 2000.0)} N m must be one of "
+                     f"hypoid.ltca.loads {config['hypoid']['ltca']['loads']} (the base level is read from "
+                     "the study's meshing artefact)")
 
 
 def hypoid_fe_refined_params():
@@ -29,28 +36,19 @@ use rule hypoid_compliance as hypoid_compliance_refined with:
         f"{BENCH}/hypoid_compliance_{{member}}_refined.tsv"
 
 
-def _verify_compliance(member):
-    def inner(wildcards):
-        suffix = "_refined" if wildcards.level == "refined" else ""
-        return f"{R}/hypoid/compliance_{member}{suffix}.nc"
-    return inner
-
-
 use rule hypoid_ltca as hypoid_ltca_verify with:
     input:
         **{**dict(rules.hypoid_ltca.input.items()),
-           "compliance_pinion": _verify_compliance("pinion"),
-           "compliance_gear": _verify_compliance("gear")},
+           "compliance_pinion": f"{R}/hypoid/compliance_pinion_refined.nc",
+           "compliance_gear": f"{R}/hypoid/compliance_gear_refined.nc"},
     output:
-        f"{R}/hypoid/verify/meshing_{{level}}.nc",
-    wildcard_constraints:
-        level="base|refined",
+        f"{R}/hypoid/verify/meshing_refined.nc",
     params:
         p=hypoid_ltca_verify_params(),
     log:
-        f"{LOGS}/hypoid_ltca_verify_{{level}}.log",
+        f"{LOGS}/hypoid_ltca_verify_refined.log",
     benchmark:
-        f"{BENCH}/hypoid_ltca_verify_{{level}}.tsv"
+        f"{BENCH}/hypoid_ltca_verify_refined.tsv"
 
 
 rule hypoid_verify:
@@ -59,7 +57,7 @@ rule hypoid_verify:
         compliance_gear=f"{R}/hypoid/compliance_gear.nc",
         compliance_pinion_refined=f"{R}/hypoid/compliance_pinion_refined.nc",
         compliance_gear_refined=f"{R}/hypoid/compliance_gear_refined.nc",
-        meshing=f"{R}/hypoid/verify/meshing_base.nc",
+        meshing=rules.hypoid_ltca.output[0],
         meshing_refined=f"{R}/hypoid/verify/meshing_refined.nc",
         schema=schema("hypoid_verify"),
         code=src("contact/hypoid_mesh.py", "stages/hypoid_verify.py"),
