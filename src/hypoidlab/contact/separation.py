@@ -208,6 +208,20 @@ def _solve3(A, b, x):
     return True
 
 
+@njit(cache=True, inline="always")
+def _normal_equations(J, r, A, b):
+    """Gauss–Newton normal equations of a 3 × 3 Jacobian: A = JᵀJ, b = Jᵀr (into A, b)."""
+    for p in range(3):
+        b[p] = 0.0
+        for d in range(3):
+            b[p] += J[d, p] * r[d]
+        for q in range(3):
+            s = 0.0
+            for d in range(3):
+                s += J[d, p] * J[d, q]
+            A[p, q] = s
+
+
 @njit(cache=True)
 def _intersect_kernel(tu, tv, c, k, P, n, u0, v0, ulo, uhi, vlo, vhi, tol_u, tol_v, max_iter):
     """Gauss–Newton of :meth:`FlankSurface.intersect`, one point at a time (same iteration, same
@@ -240,15 +254,7 @@ def _intersect_kernel(tu, tv, c, k, P, n, u0, v0, ulo, uhi, vlo, vhi, tol_u, tol
                 J[d, 0] = Su[d]
                 J[d, 1] = Sv[d]
                 J[d, 2] = -n[i, d]
-            for p in range(3):
-                b[p] = 0.0
-                for d in range(3):
-                    b[p] += J[d, p] * r[d]
-                for q in range(3):
-                    s = 0.0
-                    for d in range(3):
-                        s += J[d, p] * J[d, q]
-                    A[p, q] = s
+            _normal_equations(J, r, A, b)
             if not _solve3(A, b, step):
                 break
             for p in range(3):
@@ -262,15 +268,7 @@ def _intersect_kernel(tu, tv, c, k, P, n, u0, v0, ulo, uhi, vlo, vhi, tol_u, tol
                 if fv:
                     for d in range(3):
                         J[d, 1] = 0.0
-                for p in range(3):
-                    b[p] = 0.0
-                    for d in range(3):
-                        b[p] += J[d, p] * r[d]
-                    for q in range(3):
-                        s = 0.0
-                        for d in range(3):
-                            s += J[d, p] * J[d, q]
-                        A[p, q] = s
+                _normal_equations(J, r, A, b)
                 if fu:
                     A[0, 0] = 1.0
                 if fv:
