@@ -557,6 +557,15 @@ def _tangent_frames(grid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return n, es, et
 
 
+
+def _crossing(x: np.ndarray, y: np.ndarray, default: float) -> float:
+    """y interpolated where the edge coordinate x crosses 0 (``default`` when it does not)."""
+    if not x.min() <= 0 <= x.max():
+        return default
+    o = np.argsort(x)
+    return float(np.interp(0.0, x[o], y[o]))
+
+
 def _edge_clip(surface: np.ndarray, p: np.ndarray, es: np.ndarray, et: np.ndarray,
                a_s: float, a_z: float):
     """Clip each node's patch |s| ≤ a_s, |t| ≤ a_z (tangent plane of the node) at the edges of the
@@ -570,24 +579,11 @@ def _edge_clip(surface: np.ndarray, p: np.ndarray, es: np.ndarray, et: np.ndarra
         d = surface - p[j]
         s = d @ es[j]
         t = d @ et[j]
-        for row, is_hi in ((-1, True), (0, False)):  # tip, root edges: s where t crosses 0
-            tt, ss = t[row], s[row]
-            if tt.min() <= 0 <= tt.max():
-                o = np.argsort(tt)
-                val = float(np.interp(0.0, tt[o], ss[o]))
-                if is_hi:
-                    s_hi[j] = min(s_hi[j], max(val, 0.0))
-                else:
-                    s_lo[j] = max(s_lo[j], min(val, 0.0))
-        for colk, is_hi in ((-1, True), (0, False)):  # heel, toe edges: t where s crosses 0
-            ss, tt = s[:, colk], t[:, colk]
-            if ss.min() <= 0 <= ss.max():
-                o = np.argsort(ss)
-                val = float(np.interp(0.0, ss[o], tt[o]))
-                if is_hi:
-                    t_hi[j] = min(t_hi[j], max(val, 0.0))
-                else:
-                    t_lo[j] = max(t_lo[j], min(val, 0.0))
+        # tip / root edges: s where t crosses 0; heel / toe edges: t where s crosses 0
+        s_hi[j] = min(s_hi[j], max(_crossing(t[-1], s[-1], s_hi[j]), 0.0))
+        s_lo[j] = max(s_lo[j], min(_crossing(t[0], s[0], s_lo[j]), 0.0))
+        t_hi[j] = min(t_hi[j], max(_crossing(s[:, -1], t[:, -1], t_hi[j]), 0.0))
+        t_lo[j] = max(t_lo[j], min(_crossing(s[:, 0], t[:, 0], t_lo[j]), 0.0))
     return s_lo, s_hi, t_lo, t_hi
 
 
