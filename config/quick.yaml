@@ -70,7 +70,7 @@ hypoid:
     patch:
       profile: 0.25
       face: 0.5
-    fillet_width: 0.1
+    fillet_max_slope: 75.0
     clamp_cut_faces: true
     full_ring_correction: 0.5
     quadrature_order: 6

@@ -73,24 +73,91 @@ def test_jacobians_positive_and_volume_matches_analytic(twist):
     assert d.max() < 1e-9
 
 
+def _fillets(sb: SyntheticBevel, drive, widening: float, rows: int = 25, drive_side: int = 1):
+    u0, nv = float(drive.u[0]), drive.shape[1]
+    return (sb.fillet(drive_side, rows, nv, u0, widening), sb.fillet(-drive_side, rows, nv, u0, widening))
+
+
 def test_overlapping_fillets_rejected():
     sb = SyntheticBevel()
     drive, coast = sb.flanks(6, 5, u0=0.2)
     with pytest.raises(ValueError, match="overlap"):
-        hypoid_sector(drive, coast, sb.z, _support(sb), MeshSpec(fillet_width=0.004))
+        hypoid_sector(drive, coast, sb.z, _support(sb), fillets=_fillets(sb, drive, 0.004))
     with pytest.raises(ValueError, match="same profile lines"):
         other = SyntheticBevel(delta=math.radians(26.0)).flank(-1, 6, 5, u0=0.2, name="coast")
         hypoid_sector(drive, other, sb.z, _support(sb))
+    # a fillet that does not start at the first grid row, or leaves the profile lines
+    fd, fc = _fillets(sb, drive, 0.0005)
+    with pytest.raises(ValueError, match="start at the flank grid's first row"):
+        hypoid_sector(drive, coast, sb.z, _support(sb), fillets=(fd[1:], fc))
+    shifted = fd.copy()
+    shifted[..., 2] += 1e-4
+    with pytest.raises(ValueError, match="off the flank's profile lines"):
+        hypoid_sector(drive, coast, sb.z, _support(sb), fillets=(shifted, fc))
+
+
+def _psi_of(p: np.ndarray) -> np.ndarray:
+    return np.arctan2(-p[..., 0], p[..., 1])
+
+
+@pytest.mark.parametrize("twist", [0.0, 6.0])
+def test_tooth_sides_follow_the_fillet_to_the_cap(twist):
+    """Below the first grid row the mesh's tooth side is the fillet (exact Bézier of the synthetic
+    member, sampled at 25 rows) down to the cap angle, straight below it, and ends on the slot
+    bottom (the root cone here); the cap sits where the exact fillet leans the cap angle; the
+    reported deviation bounds the sliver left out below the cap."""
+    sb = SyntheticBevel(twist=twist)
+    drive, coast = sb.flanks(6, 5, u0=0.2)
+    widening, cap = 0.0006, math.radians(70.0)
+    spec = MeshSpec(thickness=2, height=10, space=1, rim=2, face=4, fillet_max_slope=cap)
+    sector = hypoid_sector(drive, coast, sb.z, _support(sb), spec, fillets=_fillets(sb, drive, widening))
+    pair, side = sector.pair, sector.pair.hi
+    L = sector.L_fine[::2]  # the layers at the grid's columns
+    np.testing.assert_allclose(L, drive.v, atol=1e-15)
+    hr, hf = sb.heights(L)
+    h0 = hr + 0.2 * (hf - hr)
+    W, LL = np.meshgrid(np.linspace(0.0, 0.2, 801), L, indexing="ij")  # root line → first grid row
+    h = hr[None] + W * (hf - hr)[None]
+    zt, Rt = pair.zr(W, LL)  # the mesh's root line is the slot bottom, here the root cone
+    z_ex, R_ex, _ = sb.zr(W, LL)
+    np.testing.assert_allclose(np.stack([zt, Rt]), np.stack([z_ex, R_ex]), atol=1e-9)
+    _, hi = pair.psi_sides(W, LL)
+    t = 1.0 - np.sqrt(np.clip((h - hr) / (h0 - hr), 0.0, None))  # h(t) = h_r + (h_0 − h_r)(1 − t)²
+    exact = _psi_of(sb.fillet_point(t, 0.2, LL, 1, widening))
+
+    def lean(t, L):  # tan β = R |dψ/dh| of the exact fillet (lateral arc against the profile length)
+        d = 1e-7
+        p1, p0 = sb.fillet_point(t + d, 0.2, L, 1, widening), sb.fillet_point(t - d, 0.2, L, 1, widening)
+        hr_, hf_ = sb.heights(L)
+        dh = -2 * (0.2 * (hf_ - hr_)) * (1 - t) * 2 * d
+        return np.hypot(p1[..., 0], p1[..., 1]) * np.abs(_psi_of(p1) - _psi_of(p0)) / np.abs(dh)
+
+    tan_b = lean(np.minimum(t, 1 - 1e-6), LL)
+    followed = tan_b < 0.97 * math.tan(cap)
+    straight = tan_b > 1.03 * math.tan(cap)
+    assert np.count_nonzero(followed) > 1000 and np.count_nonzero(straight) > 20
+    err = np.abs(hi - exact) * Rt
+    assert err[followed].max() < 2e-6  # m: PCHIP through 25 fillet rows of a 0.9 mm fillet
+    gap = (exact - hi) * Rt  # the real fillet lies further into the space than the capped side
+    assert np.all(gap[straight] > -1e-7)
+    assert gap[straight].max() <= 1.05 * side.fillet.deviation.max()
+    # the cap: the exact fillet leans the cap angle there (PCHIP slope of 25 rows)
+    t_cap = 1.0 - np.sqrt(side.fillet.u_cap / 0.2)
+    np.testing.assert_allclose(np.degrees(np.arctan(lean(t_cap, L))), 70.0, atol=0.3)
+    g = np.polynomial.legendre.leggauss(3)[0] * 0.5 + 0.5
+    det = sector.mesh._mapping().detDF(np.array(np.meshgrid(g, g, g, indexing="ij")).reshape(3, -1))
+    assert np.all(det > 0) or np.all(det < 0)
 
 
 @pytest.fixture(scope="module")
 def skew_member():
-    """Skew (twisted) bevel member, fillet transition below the grid, 5-tooth sector."""
+    """Skew (twisted) bevel member, root fillets below the grid, 5-tooth sector."""
     sb = SyntheticBevel(twist=6.0)
     drive, coast = sb.flanks(5, 6, u0=0.15)
-    spec = MeshSpec(thickness=2, height=5, space=1, rim=2, face=5, n_teeth=5, fillet_width=0.0004)
+    spec = MeshSpec(thickness=2, height=5, space=1, rim=2, face=5, n_teeth=5)
     bc, sector = hypoid_compliance(drive, coast, z_teeth=sb.z, support=_support(sb), E=E, nu=NU,
-                                   module=0.004, spec=spec, element="hex27", intorder=6)
+                                   module=0.004, spec=spec, element="hex27", intorder=6,
+                                   fillets=_fillets(sb, drive, 0.0004, rows=9))
     return bc, sector, drive
 
 
@@ -195,6 +262,11 @@ def test_stage_writes_complete_artefact(tmp_path):
     sb = SyntheticBevel(twist=4.0)
     drive, coast = sb.flanks(4, 5, u0=0.1)
     surf = xr.merge([drive.to_dataset("pinion_drive_"), coast.to_dataset("pinion_coast_")])
+    for side, fil in zip(("drive", "coast"), _fillets(sb, drive, 0.0003, rows=7)):
+        surf[f"pinion_{side}_fillet_position"] = variable(fil, (f"pinion_{side}_fillet_u", f"pinion_{side}_v",
+                                                                "xyz"), "m", "root fillet point")
+    surf.attrs.update(pinion_drive_fillet_status="generated",
+                      pinion_coast_fillet_status="not generated: test of the fallback")
     write_artefact(surf, tmp_path / "surfaces.nc", title="synthetic", stage="test")
     _, R_toe, _ = sb.zr(0.0, -0.5 * sb.b)
     blank = xr.Dataset({k: variable(v, (), u, k) for k, (v, u) in {
@@ -203,7 +275,7 @@ def test_stage_writes_complete_artefact(tmp_path):
     write_artefact(blank, tmp_path / "blank.nc", title="synthetic", stage="test")
     params = ('{"n_teeth": 5, "max_offset": 1, '
               '"mesh": {"thickness": 1, "height": 3, "space": 1, "rim": 1, "face": 2}, '
-              '"fillet_width": 0.05, "quadrature_order": 4}')
+              '"fillet_max_slope": 70, "quadrature_order": 4}')
     out = tmp_path / "compliance_pinion.nc"
     argv = ["hypoid-compliance", "--member", "pinion", "--surfaces", str(tmp_path / "surfaces.nc"),
             "--blank", str(tmp_path / "blank.nc"), "--params", params, "--out", str(out)]
@@ -218,12 +290,19 @@ def test_stage_writes_complete_artefact(tmp_path):
     assert int(ds["fe_dof"]) > 0 and float(ds["time_wall"]) > 0 and float(ds["peak_memory"]) > 0
     assert ds.attrs["support"] == "cylinder"
     assert ds.attrs["full_ring"] == 1 and ds.attrs["n_teeth_model"] == sb.z  # the pinion default
+    # the loaded side meshed on its fillet, the other continued along its flank (no fillet given)
+    assert ds.attrs["fillet_loaded"] == "generated"
+    assert ds.attrs["fillet_opposite"].startswith("not generated")
+    assert "fillet_deviation_loaded" in ds and "fillet_deviation_opposite" not in ds
+    assert ds["fillet_deviation_loaded"].attrs["units"] == "m"
+    assert 0 < float(ds["fillet_deviation_loaded"].max()) < 3e-4
     # the coast flank as the loaded one
     out_c = tmp_path / "compliance_pinion_coast.nc"
     assert main([*argv[:-4], "--params", params[:-1] + ', "side": "coast"}', "--out", str(out_c)]) == 0
     dc = read_artefact(out_c, kind="hypoid-compliance")
     np.testing.assert_allclose(dc["node_position"].values, coast.position.reshape(-1, 3))
-    assert dc.attrs["loaded_side"] == "coast"
+    assert dc.attrs["loaded_side"] == "coast" and dc.attrs["fillet_opposite"] == "generated"
+    assert "fillet_deviation_opposite" in dc and "fillet_deviation_loaded" not in dc
     assert dc.attrs["loaded_side_sign"] == -ds.attrs["loaded_side_sign"]
     # bad input stops before the FE work, naming the key
     bad = [*argv[:-4], "--params", '{"n_teeth": 4, "pinion": {"full_ring": false}}', "--out",

@@ -60,6 +60,13 @@ def test_quick_study_produces_every_stage(study):
         assert (work / rel).is_file(), rel
     assert list((work / "results" / "figures").glob("*.png"))
     assert list((work / "results" / "notebooks").glob("*.html"))
+    # both hypoid members are meshed on their generated root fillets (truck case, quick grids)
+    from hypoidlab.io import read_artefact
+
+    for member in ("pinion", "gear"):
+        ds = read_artefact(work / "results" / "hypoid" / f"compliance_{member}.nc")
+        assert ds.attrs["fillet_loaded"] == ds.attrs["fillet_opposite"] == "generated", member
+        assert 0 < float(ds["fillet_deviation_loaded"].max()) < 1e-3, member
 
 
 def test_second_run_does_nothing(study):

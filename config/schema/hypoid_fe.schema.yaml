@@ -100,15 +100,16 @@ properties:
         maximum: 4
         default: 0.5
         description: half width along the face (mean normal modules)
-  fillet_width:
+  fillet_max_slope:
     type: number
-    minimum: 0
-    maximum: 0.5
-    default: 0.1
+    minimum: 30
+    maximum: 80
+    default: 75.0
     description: >
-      width w_f of the fillet transition at the root line, in mean normal modules; only acts
-      below the first row of the flank grids (u < u_0), where the flanks are continued to the
-      root cone (dimensionless)
+      cap angle of the meshed root fillets (degrees): each tooth side follows the generated
+      fillet of the surfaces artefact down to where its tangent leans this much from the profile
+      line, then runs straight along that tangent to the slot bottom (a hexahedral corner element
+      cannot follow the fillet into tangency with the slot bottom)
   clamp_cut_faces:
     type: boolean
     default: true

@@ -18,11 +18,12 @@ Mesh (cylindrical coordinates z, R, ψ with ψ = atan2(−x, y) measured from +y
 * **Tooth blocks**, one per tooth of the sector: rows along the depth w (0 on the root line, 1 on
   the face cone = top land), columns across the tooth from the low-ψ flank to the high-ψ flank,
   layers along L from toe to heel. At each (w, L) the flank angles come from a bicubic spline of
-  each grid's ψ(u, v); outside the grid (below u_0, above u_1, beyond the end columns) each flank
-  is continued along its tangent, and below u_0 widened by the fillet transition
-  Δs = w_f ((u_0 − u)/(u_0 − u_root))² (arc length at radius R; C¹ with the flank at u_0, width
-  w_f on the root line), a documented stand-in for the fillet, which the grids leave out. Node ψ
-  across the tooth is linear between the two flanks.
+  each grid's ψ(u, v); above u_1 and beyond the end columns each flank is continued along its
+  tangent. Below u_0 the side follows the generated root fillet of the surfaces artefact (same
+  profile lines, :class:`Fillet`) down to the point where the fillet leans ``fillet_max_slope``
+  from the profile line, then straight along that tangent to the root line, which is then the
+  slot bottom (the fillet's last row); a side without a fillet is continued along its tangent to
+  the root line of its ``root_lift``. Node ψ across the tooth is linear between the two sides.
 * **Rim block** below the root cone, over the whole sector: rows from the support surface
   (w = 0) up to the root line (w = 1) along the straight profile lines of the projected plane
   (continued below the root: for the gear the front and back cones, for the pinion the lines
@@ -57,7 +58,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.interpolate import RectBivariateSpline
+from scipy.interpolate import PchipInterpolator, RectBivariateSpline
+from scipy.optimize import brentq
 from skfem import ElementHex2, MeshHex1, MeshHex2
 from skfem.assembly import Dofs
 
@@ -104,9 +106,9 @@ class MeshSpec:
 
     ``thickness``: elements across a tooth; ``height``: along the profile, root line → face cone;
     ``space``: across each half tooth space at the root; ``rim``: from the support to the root line;
-    ``face``: along the face width; ``n_teeth``: teeth in the sector (odd); ``fillet_width``: w_f of
-    the fillet transition (m; only used below the first grid row); ``refinement``: factor on every
-    count (rounded up).
+    ``face``: along the face width; ``n_teeth``: teeth in the sector (odd); ``fillet_max_slope``:
+    cap angle (rad) of the root fillets (:class:`Fillet`); ``refinement``: factor on every count
+    (rounded up).
     """
 
     thickness: int = 3
@@ -115,7 +117,7 @@ class MeshSpec:
     rim: int = 3
     face: int = 8
     n_teeth: int = 3
-    fillet_width: float = 0.0
+    fillet_max_slope: float = math.radians(75.0)
     refinement: float = 1.0
 
     def counts(self) -> dict[str, int]:
@@ -135,6 +137,117 @@ def _cyl_to_xyz(z, R, psi) -> np.ndarray:
 
 
 @dataclass
+class Fillet:
+    """Root fillet below one flank grid, as the mesher uses it: per grid column j the fillet's
+    ψ as a function of the grid u on the flank's profile line (from the slot bottom up to the
+    flank junction), and the point where it is capped.
+
+    The generated fillet turns from the flank into tangency with the slot bottom; a hexahedral
+    tooth block cannot follow it there (the corner element at the root line would close to a
+    zero angle). It is followed down to the point where its tangent leans ``max_slope`` from the
+    profile line (lateral arc R dψ against the profile length ℓ du: tan β = R |dψ/du| / ℓ); below
+    that point (u < ``u_cap``) the tooth side continues straight along that tangent to the root
+    line, which is the slot bottom (the fillet's lowest point on the profile line, ``zr_bottom``).
+    ``deviation`` (nv,): largest lateral distance (m, arc R Δψ) between the real fillet and the
+    capped side at the fillet nodes below the cap (the sliver of material the mesh leaves out
+    where the fillet bends into the slot bottom).
+    """
+
+    splines: list  # per column: PCHIP ψ(u) through the fillet nodes, u ascending
+    v: np.ndarray  # (nv,)
+    u_bottom: np.ndarray  # (nv,) grid u of the slot bottom
+    zr_bottom: np.ndarray  # (nv, 2) (z, R) of the slot bottom
+    u_cap: np.ndarray  # (nv,)
+    psi_cap: np.ndarray  # (nv,)
+    slope_cap: np.ndarray  # (nv,) dψ/du below the cap
+    deviation: np.ndarray  # (nv,)
+
+    def psi_at(self, ug: np.ndarray, L: np.ndarray) -> np.ndarray:
+        """ψ of the capped fillet at grid u ``ug`` (≤ the flank's first row) and face position L
+        (clipped to the grid's columns): monotone cubic through the fillet nodes above the cap,
+        straight below it; linear between the two neighbouring columns."""
+        Lc = np.clip(L, self.v[0], self.v[-1])
+        j = np.clip(np.searchsorted(self.v, Lc) - 1, 0, self.v.size - 2)
+        t = (Lc - self.v[j]) / (self.v[j + 1] - self.v[j])
+        out = np.zeros_like(ug, dtype=float)
+        for col in np.unique(np.concatenate([j.ravel(), j.ravel() + 1])):
+            w = np.where(j == col, 1.0 - t, 0.0) + np.where(j + 1 == col, t, 0.0)
+            sel = w > 0
+            x = ug[sel]
+            val = np.where(x >= self.u_cap[col], self.splines[col](np.maximum(x, self.u_cap[col])),
+                           self.psi_cap[col] + (x - self.u_cap[col]) * self.slope_cap[col])
+            out[sel] += w[sel] * val
+        return out
+
+
+def fillet_profile(grid, position, max_slope: float, what: str = "fillet", tol: float = 1e-6) -> Fillet:
+    """:class:`Fillet` of the fillet grid ``position`` (m rows from the flank junction down to
+    the slot bottom, the grid's columns, 3) below FlankGrid ``grid``; ``max_slope`` (rad) the cap
+    angle. Checks that the fillet nodes lie on the grid's profile lines and start at its first row
+    (ValueError naming ``what`` otherwise). Where the fillet's last nodes rise again along the
+    profile line (the edge arc passes the lowest point of a slanted slot bottom by nanometres) it
+    is cut at its lowest point."""
+    if not 0.0 < max_slope < 0.5 * math.pi:
+        raise ValueError(f"hypoid mesh: fillet max_slope must be in (0, 90°), got {math.degrees(max_slope)}°")
+    pos = np.asarray(position, float)
+    gp = np.asarray(grid.position, float)
+    if pos.ndim != 3 or pos.shape[1:] != gp.shape[1:] or pos.shape[0] < 3:
+        raise ValueError(f"hypoid mesh: {what} must have >= 3 rows and the flank grid's "
+                         f"{gp.shape[1]} columns, got shape {pos.shape}")
+    zr_root, zr_face, _ = _profile_lines(grid, 0.0, what.split()[0])
+    d = zr_face - zr_root  # per column, u from 0 to 1
+    zr = np.stack([pos[..., 2], np.hypot(pos[..., 0], pos[..., 1])], -1)  # (m, nv, 2)
+    rel = zr - zr_root[None]
+    uf = (rel * d[None]).sum(-1) / (d * d).sum(-1)[None]
+    off = np.linalg.norm(rel - uf[..., None] * d[None], axis=-1).max()
+    scale = float(np.hypot(gp[..., 0], gp[..., 1]).max())
+    if off > tol * scale:
+        raise ValueError(f"hypoid mesh: the {what} nodes are off the flank's profile lines by "
+                         f"{off:.3g} m (> {tol:.0e} of the radius)")
+    u0 = float(grid.u[0])
+    low = np.argmin(uf, axis=0)
+    rise = np.max(uf - uf.min(axis=0), axis=0, where=np.arange(uf.shape[0])[:, None] > low[None], initial=0.0)
+    if (np.abs(uf[0] - u0).max() > 1e-6 or np.any(low < 2)
+            or np.any(rise > 0.01 * (u0 - uf.min(axis=0)))):
+        raise ValueError(f"hypoid mesh: the {what} must start at the flank grid's first row (u = {u0:.4g}) "
+                         "and run down the profile lines (u decreasing)")
+    psi_flank = np.unwrap(_psi(gp), axis=1)[0]
+    psi = psi_flank[None] + np.angle(np.exp(1j * (_psi(pos) - psi_flank[None])))
+    ell = np.linalg.norm(d, axis=-1)  # projected profile length per unit u
+    tan_c = math.tan(max_slope)
+    nv = pos.shape[1]
+    u_cap, psi_cap, slope_cap, dev = (np.zeros(nv) for _ in range(4))
+    splines = []
+    for j in range(nv):
+        uu, pp, RR = uf[low[j]::-1, j], psi[low[j]::-1, j], zr[low[j]::-1, j, 1]  # ascending u
+        if np.any(np.diff(uu) <= 0):
+            raise ValueError(f"hypoid mesh: the {what} runs back up the profile line at column {j}")
+        spl = PchipInterpolator(uu, pp)
+        dpsi = spl(uu, 1)
+        tan_b = RR * np.abs(dpsi) / ell[j]
+        steep = np.nonzero(tan_b >= tan_c)[0]
+        k = steep.max() if steep.size else -1  # highest node (largest u) at or beyond the cap
+        if k < 0:  # never that steep: the whole fillet is followed
+            u_cap[j], slope_cap[j] = uu[0], dpsi[0]
+        elif k == uu.size - 1:  # already the flank is that steep: straight from the junction
+            u_cap[j], slope_cap[j] = uu[-1], dpsi[-1]
+        else:  # the cap between nodes k and k + 1, where tan β of the interpolant crosses tan β_c
+            def excess(x, j=j, spl=spl, uu=uu, RR=RR):
+                return np.interp(x, uu, RR) * abs(float(spl(x, 1))) / ell[j] - tan_c
+
+            u_cap[j] = brentq(excess, uu[k], uu[k + 1], xtol=1e-14)
+            slope_cap[j] = float(spl(u_cap[j], 1))  # C¹ with the fillet at the cap
+        psi_cap[j] = float(spl(u_cap[j]))
+        below = uu < u_cap[j]
+        straight = psi_cap[j] + (uu[below] - u_cap[j]) * slope_cap[j]
+        dev[j] = float(np.max(RR[below] * np.abs(straight - pp[below]), initial=0.0))
+        splines.append(spl)
+    zr_bottom = zr[low, np.arange(nv)]
+    return Fillet(splines, np.asarray(grid.v, float), uf[low, np.arange(nv)], zr_bottom, u_cap, psi_cap,
+                  slope_cap, dev)
+
+
+@dataclass
 class _Side:
     """One flank as a function of the common depth fraction w (0 root line, 1 face cone)."""
 
@@ -142,6 +255,7 @@ class _Side:
     v: np.ndarray  # grid v (face position L, m)
     u_root: np.ndarray  # (nv,) grid u of the root line (≤ u[0])
     spl: RectBivariateSpline  # ψ(u, v)
+    fillet: Fillet | None = None  # below u[0]; None: the flank continued along its tangent
 
 
 @dataclass
@@ -172,36 +286,34 @@ class FlankPair:
         p = zr0 + w[..., None] * (zr1 - zr0)
         return p[..., 0], p[..., 1]
 
-    def _side_psi(self, side: _Side, w, L, fillet_width: float):
-        u_root = np.interp(L, side.v, side.u_root)  # affine in L: the end values continue it
+    def _side_psi(self, side: _Side, w, L):
+        u_root = np.interp(L, side.v, side.u_root)  # affine in L outside: the end slopes continue it
         if side.v.size > 1:
-            k = (side.u_root[-1] - side.u_root[0]) / (side.v[-1] - side.v[0])
-            u_root = u_root + np.where(L < side.v[0], (L - side.v[0]) * k, 0.0) \
-                + np.where(L > side.v[-1], (L - side.v[-1]) * k, 0.0)
+            k0 = (side.u_root[1] - side.u_root[0]) / (side.v[1] - side.v[0])
+            k1 = (side.u_root[-1] - side.u_root[-2]) / (side.v[-1] - side.v[-2])
+            u_root = u_root + np.where(L < side.v[0], (L - side.v[0]) * k0, 0.0) \
+                + np.where(L > side.v[-1], (L - side.v[-1]) * k1, 0.0)
         ug = u_root + w * (1.0 - u_root)
         u0, u1 = float(side.u[0]), float(side.u[-1])
         uc = np.clip(ug, u0, u1)
         Lc = np.clip(L, float(side.v[0]), float(side.v[-1]))
         val = side.spl.ev(uc, Lc)
         # tangent continuation below the first / above the last row and beyond the end columns
-        val = val + (ug - uc) * side.spl.ev(uc, Lc, dx=1) + (L - Lc) * side.spl.ev(uc, Lc, dy=1)
-        fil = np.zeros_like(val)
-        if fillet_width > 0:
-            span = u0 - u_root
-            with np.errstate(divide="ignore", invalid="ignore"):
-                x = np.where((ug < u0) & (span > 0), (u0 - ug) / np.where(span > 0, span, 1.0), 0.0)
-            _, R = self.zr(w, L)
-            fil = fillet_width * x**2 / R
-        return val, fil
+        along_v = (L - Lc) * side.spl.ev(uc, Lc, dy=1)
+        val = val + (ug - uc) * side.spl.ev(uc, Lc, dx=1) + along_v
+        if side.fillet is not None:
+            below = ug < u0
+            if np.any(below):
+                val = np.where(below, side.fillet.psi_at(np.minimum(ug, u0), L) + along_v, val)
+        return val
 
-    def psi_sides(self, w, L, fillet_width: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    def psi_sides(self, w, L) -> tuple[np.ndarray, np.ndarray]:
         """(ψ_lo, ψ_hi) of tooth 0 at mesh depth w and face position L (arrays of one shape):
-        bicubic spline inside the grid, tangent continuation outside it, plus the fillet transition
-        Δs = w_f ((u_0 − u)/(u_0 − u_root))² (arc length at radius R) below the first grid row."""
+        bicubic spline inside the grid, tangent continuation above it and beyond the end columns;
+        below the first grid row the side's :class:`Fillet` (or the tangent continuation if the
+        side has none)."""
         w, L = np.broadcast_arrays(np.asarray(w, float), np.asarray(L, float))
-        lo, flo = self._side_psi(self.lo, w, L, fillet_width)
-        hi, fhi = self._side_psi(self.hi, w, L, fillet_width)
-        return lo - flo, hi + fhi
+        return self._side_psi(self.lo, w, L), self._side_psi(self.hi, w, L)
 
 
 def _fit_line(u: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -234,15 +346,20 @@ def _profile_lines(grid, lift: float, what: str):
     return zr_root, zr_face, u_root
 
 
-def flank_pair(drive, coast, root_lift: tuple[float, float] = (0.0, 0.0), tol: float = 1e-6) -> FlankPair:
+def flank_pair(drive, coast, root_lift: tuple[float, float] = (0.0, 0.0), tol: float = 1e-6,
+               fillets: tuple = (None, None), max_slope: float = math.radians(75.0)) -> FlankPair:
     """Check the two grids lie on common profile lines (same face line and directions; the face
     stations v may differ, the mesh spans the drive grid's) and build the flank splines. The
-    root line of the mesh is the mean of the two grids' root lines (``root_mismatch`` records
+    root line of the mesh is the mean of the two sides' root lines (``root_mismatch`` records
     their largest distance).
 
     ``root_lift`` = (drive, coast) heights (m) of each grid's lower boundary (u = 0) above the root
-    cone, measured along the profile line. ``tol``: allowed mismatch of the root/face lines relative
-    to the grid's radial size. Raises ValueError naming the mismatch, or if the flanks cross.
+    cone, measured along the profile line: a side's root line without a fillet. ``fillets`` =
+    (drive, coast) fillet grids (m, nv, 3) from the flank junction down to the slot bottom, or None;
+    a side with a fillet has the slot bottom (the fillet's last row) as its root line and follows
+    the fillet down to the cap angle ``max_slope`` (:class:`Fillet`). ``tol``: allowed mismatch of
+    the root/face lines relative to the grid's radial size. Raises ValueError naming the mismatch,
+    or if the flanks cross.
     """
     v = np.asarray(drive.v, float)
     vc = np.asarray(coast.v, float)
@@ -253,6 +370,13 @@ def flank_pair(drive, coast, root_lift: tuple[float, float] = (0.0, 0.0), tol: f
         raise ValueError(f"hypoid mesh: root lift must be >= 0 m, got {root_lift}")
     rd, fd, urd = _profile_lines(drive, root_lift[0], "drive")
     rc, fc, urc = _profile_lines(coast, root_lift[1], "coast")
+    profiles = []
+    for name, grid, fil in (("drive", drive, fillets[0]), ("coast", coast, fillets[1])):
+        profiles.append(None if fil is None else fillet_profile(grid, fil, max_slope, f"{name} fillet"))
+    if profiles[0] is not None:  # the slot bottom (lowest fillet point) is that side's root line
+        rd, urd = profiles[0].zr_bottom, profiles[0].u_bottom
+    if profiles[1] is not None:
+        rc, urc = profiles[1].zr_bottom, profiles[1].u_bottom
     scale = float(np.hypot(*np.asarray(drive.position)[..., :2].transpose(2, 0, 1)).max())
 
     def lines_at(lines, v_from, v_to):  # the lines are affine in L: linear inter/extrapolation
@@ -281,11 +405,12 @@ def flank_pair(drive, coast, root_lift: tuple[float, float] = (0.0, 0.0), tol: f
     urd = u_at(root_d, rd, fd, urd)
     urc = u_at(root_c, rc, fc, urc)
     sides = {}
-    for name, grid, u_root in (("drive", drive, urd), ("coast", coast, urc)):
+    for name, grid, u_root, prof in (("drive", drive, urd, profiles[0]), ("coast", coast, urc, profiles[1])):
         u, vv = np.asarray(grid.u, float), np.asarray(grid.v, float)
         psi = np.unwrap(_psi(np.asarray(grid.position, float)), axis=1)
         kx, ky = min(3, u.size - 1), min(3, vv.size - 1)
-        sides[name] = (_Side(u, vv, u_root, RectBivariateSpline(u, vv, psi, kx=kx, ky=ky, s=0)), psi)
+        spl = RectBivariateSpline(u, vv, psi, kx=kx, ky=ky, s=0)
+        sides[name] = (_Side(u, vv, u_root, spl, prof), psi)
     gap = np.median(sides["drive"][1]) - np.median(sides["coast"][1])
     sign = 1 if gap > 0 else -1
     hi, lo = (sides["drive"][0], sides["coast"][0]) if sign > 0 else (sides["coast"][0], sides["drive"][0])
@@ -451,12 +576,13 @@ def _support_points(pair: FlankPair, L: np.ndarray, support: Support):
 
 
 def hypoid_sector(drive, coast, z_teeth: int, support: Support, spec: MeshSpec = MeshSpec(),
-                  root_lift: tuple[float, float] = (0.0, 0.0)) -> HypoidSector:
+                  root_lift: tuple[float, float] = (0.0, 0.0), fillets: tuple = (None, None)) -> HypoidSector:
     """Hexahedral (27-node) mesh of a sector of ``spec.n_teeth`` teeth of a bevel/hypoid member.
 
     ``drive``, ``coast``: FlankGrids of tooth 0 on common projected nodes (see the module
     docstring); ``z_teeth``: number of teeth of the member; ``support``: clamped surface;
-    ``root_lift`` (drive, coast): height (m) of each grid's lower boundary above the root cone.
+    ``root_lift`` (drive, coast): height (m) of each grid's lower boundary above the root cone;
+    ``fillets`` (drive, coast): root fillet grids below the flank grids or None (:func:`flank_pair`).
     With ``spec.n_teeth == z_teeth`` the mesh is the closed ring (no cut faces; any z).
     """
     t0 = time.perf_counter()
@@ -466,21 +592,22 @@ def hypoid_sector(drive, coast, z_teeth: int, support: Support, spec: MeshSpec =
                          f"got {spec.n_teeth}")
     if spec.n_teeth > z_teeth:
         raise ValueError(f"hypoid mesh: n_teeth = {spec.n_teeth} exceeds the member's {z_teeth} teeth")
-    pair = flank_pair(drive, coast, root_lift)
+    pair = flank_pair(drive, coast, root_lift, fillets=fillets, max_slope=spec.fillet_max_slope)
     n = spec.counts()
     nt, nh, ns, nr, nf = n["thickness"], n["height"], n["space"], n["rim"], n["face"]
     pitch = 2 * math.pi / z_teeth
     L = np.linspace(pair.v[0], pair.v[-1], 2 * nf + 1)
     u = np.linspace(0.0, 1.0, 2 * nh + 1)
     U, LL = np.meshgrid(u, L, indexing="ij")  # (2nh+1, 2nf+1)
-    lo, hi = pair.psi_sides(U, LL, spec.fillet_width)
+    lo, hi = pair.psi_sides(U, LL)
     if np.any(hi - lo <= 0):
         raise ValueError("hypoid mesh: tooth thickness vanishes on the mesh rows (pointed tooth or "
-                         "fillet continuation crosses); reduce fillet_width")
+                         "crossing flank continuations)")
     space = lo[0] + pitch - hi[0]  # angular width of the tooth space on the root line
     if np.any(space <= 0):
         raise ValueError("hypoid mesh: the continued flanks of neighbouring teeth overlap on the root "
-                         f"line (smallest space {space.min():.3g} rad); reduce fillet_width")
+                         f"line (smallest space {space.min():.3g} rad): fillets or flank continuations "
+                         "wider than the slot")
     zt, Rt = pair.zr(U, LL)
     c = np.linspace(0.0, 1.0, 2 * nt + 1)
     half = (spec.n_teeth - 1) // 2
@@ -681,13 +808,14 @@ def hypoid_compliance(drive, coast, *, z_teeth: int, support: Support, E: float,
                       clamp_cut_faces: bool = True, element: str = "hex27", intorder: int = 8,
                       member: str = "pinion", root_lift: tuple[float, float] = (0.0, 0.0),
                       max_offset: int | None = None, full_ring_correction: float = 0.0,
-                      progress=None) -> tuple[BulkCompliance, HypoidSector]:
+                      fillets: tuple = (None, None), progress=None) -> tuple[BulkCompliance, HypoidSector]:
     """Bulk influence numbers C[o, i, j] of the drive-flank grid of a bevel/hypoid member.
 
     ``drive``/``coast``: FlankGrids of tooth 0 (matched projected nodes); ``z_teeth``;
     ``support``; ``E`` (Pa), ``nu``; ``module`` (m, scales ``patch`` = (a_s, a_z) half widths along
     the profile and the face, in modules); ``root_lift`` (drive, coast) m, see
-    :func:`hypoid_sector`; ``max_offset``: largest |offset| read out (None: every tooth of the
+    :func:`hypoid_sector`; ``fillets`` (drive, coast) root fillet grids or None
+    (:func:`flank_pair`); ``max_offset``: largest |offset| read out (None: every tooth of the
     sector); offsets −(n_teeth − 1)/2 … +(n_teeth − 1)/2.
     C[o] = L_oᵀ K⁻¹ L_0 (m/N, displacement along n_i positive into the material); the
     single-body half-space patch matrix (Boussinesq, :func:`boussinesq.patch_matrix`) of the same
@@ -705,7 +833,7 @@ def hypoid_compliance(drive, coast, *, z_teeth: int, support: Support, E: float,
         raise ValueError(f"full_ring_correction must be in [0, 1], got {full_ring_correction}")
     say = progress or (lambda i, msg: None)
     t0 = time.perf_counter()
-    sector = hypoid_sector(drive, coast, z_teeth, support, spec, root_lift)
+    sector = hypoid_sector(drive, coast, z_teeth, support, spec, root_lift, fillets)
     say(1, f"mesh: {sector.mesh.nelements} hexahedra")
     model = elastic_model(sector.hexmesh, E, nu, support_facets(sector, clamp_cut_faces), element)
     model.timing["mesh"] = sector.timing["mesh"]
@@ -725,7 +853,8 @@ def hypoid_compliance(drive, coast, *, z_teeth: int, support: Support, E: float,
         coarse = replace(spec, refinement=spec.refinement * full_ring_correction)
         diff = np.zeros_like(C)
         for sign, nt, clamp in ((1.0, z_teeth, False), (-1.0, spec.n_teeth, clamp_cut_faces)):
-            cs = hypoid_sector(drive, coast, z_teeth, support, replace(coarse, n_teeth=nt), root_lift)
+            cs = hypoid_sector(drive, coast, z_teeth, support, replace(coarse, n_teeth=nt), root_lift,
+                               fillets)
             cm = elastic_model(cs.hexmesh, E, nu, support_facets(cs, clamp), element)
             co = patch_quadrature_order(cs, a_s, a_z, intorder)
             diff += sign * _influence(cs, cm, drive, offsets, a_s, a_z, co)[0]
@@ -870,6 +999,33 @@ class SyntheticBevel:
         n *= side * np.sign((n * e_psi).sum(-1, keepdims=True))
         k1, k2 = principal_curvatures(pos, n, u, v)
         return FlankGrid(pos, n, tributary_area(pos), k1, k2, u, v, member, name)
+
+    def fillet_point(self, t, u0: float, L, side: int, widening: float, lift: float = 0.0) -> np.ndarray:
+        """Point (…, 3) of a synthetic root fillet below the flank grid of :meth:`flank` (first row
+        u0, ``lift``): in the profile plane (height h along the profile line, half arc thickness s)
+        the quadratic Bézier from the flank point at u0 (tangent along the flank) through the flank
+        tangent's crossing with the root cone to that crossing widened by ``widening`` (m) along
+        the root cone (tangent to it there): h(t) = h_r + (h_0 − h_r)(1 − t)², t ∈ [0, 1]."""
+        L = np.asarray(L, float)
+        hr, hf = self.heights(L)
+        ul = lift / (hf - hr)
+        h0 = hr + (ul + u0 * (1.0 - ul)) * (hf - hr)
+        rho = self.R_m + L
+        s0 = rho / self.R_m * 0.5 * self.s_m - h0 * math.tan(self.alpha)
+        s1 = s0 + (h0 - hr) * math.tan(self.alpha)
+        t = np.asarray(t, float)
+        h = hr + (h0 - hr) * (1.0 - t) ** 2
+        s = (1.0 - t) ** 2 * s0 + 2 * t * (1.0 - t) * s1 + t**2 * (s1 + widening)
+        z, R, _ = self.zr((h - hr) / (hf - hr), L)
+        return _cyl_to_xyz(z, R, side * s / R + self.twist * L)
+
+    def fillet(self, side: int, rows: int, nv: int, u0: float, widening: float, lift: float = 0.0):
+        """Fillet grid (rows, nv, 3) from the flank junction (t = 0) to the root cone (t = 1) at
+        the face stations of :meth:`flank` (:meth:`fillet_point`)."""
+        t = np.linspace(0.0, 1.0, rows)
+        L = np.linspace(-0.5 * self.b, 0.5 * self.b, nv)
+        T, LL = np.meshgrid(t, L, indexing="ij")
+        return self.fillet_point(T, u0, LL, side, widening, lift)
 
     def flanks(self, nu: int, nv: int, u0: float = 0.0, drive_side: int = 1, member: str = "pinion",
                lift: float = 0.0, u1: float = 1.0):

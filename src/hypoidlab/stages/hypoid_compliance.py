@@ -10,12 +10,15 @@ C[offset, node_i, node_j] (m/N) with the Boussinesq near field removed from the 
 Inputs read:
   --surfaces  variables {member}_{side}_position, _normal, _area, _kappa1, _kappa2 on dims
               {member}_{side}_u, {member}_{side}_v, xyz (FlankGrid.to_dataset with the prefix
-              "{member}_{side}_"), side = drive | coast, body frame of the member
+              "{member}_{side}_"), side = drive | coast, body frame of the member; the root
+              fillets {member}_{side}_fillet_position where the attribute
+              {member}_{side}_fillet_status is "generated"
   --blank     z1, z2, m_mn, youngs_modulus, poisson_ratio, dfi1, dfi2, de2 (SI)
 """
 
 from __future__ import annotations
 
+import math
 import resource
 import sys
 import time
@@ -40,6 +43,20 @@ def add_arguments(parser):
     parser.add_argument("--surfaces", required=True, help="tooth-surfaces artefact (netCDF)")
     parser.add_argument("--blank", required=True, help="blank artefact (netCDF)")
     parser.add_argument("--out", required=True, help="compliance artefact to write (netCDF)")
+
+
+def read_fillets(ds, member: str) -> tuple[tuple, dict[str, str]]:
+    """((drive, coast) root fillet grids (m, nv, 3) or None, {side: status}) of ``member`` from a
+    surfaces dataset: ``{member}_{side}_fillet_position`` where the attribute
+    ``{member}_{side}_fillet_status`` is "generated" (the fillet is None otherwise)."""
+    grids, status = [], {}
+    for side in ("drive", "coast"):
+        key = f"{member}_{side}_fillet_position"
+        st = str(ds.attrs.get(f"{member}_{side}_fillet_status", "absent" if key not in ds.variables
+                              else "generated"))
+        status[side] = st
+        grids.append(np.asarray(ds[key].values, float) if st == "generated" and key in ds.variables else None)
+    return (grids[0], grids[1]), status
 
 
 def read_flanks(ds, member: str, path: str = "surfaces") -> tuple[FlankGrid, FlankGrid, tuple]:
@@ -98,8 +115,14 @@ def run(args):
     surfaces = read_artefact(args.surfaces)
     blank = read_artefact(args.blank)
     drive, coast, lifts = read_flanks(surfaces, args.member, args.surfaces)
+    fillets, fillet_status = read_fillets(surfaces, args.member)
+    for side, st in fillet_status.items():
+        if st != "generated":
+            print(f"[hypoid-compliance {args.member}] warning: no {side} root fillet in the surfaces "
+                  f"({st}); that side is continued along its flank tangent to the root cone", file=sys.stderr)
     if params["side"] == "coast":  # the loaded flank takes the place of "drive" in the mesher
         drive, coast, lifts = coast, drive, (lifts[1], lifts[0])
+        fillets = (fillets[1], fillets[0])
     mi = member_inputs(blank, args.member, params, drive, lifts[0], args.blank)
     n_teeth = mi["z_teeth"] if full_ring else params["n_teeth"]
     if n_teeth > mi["z_teeth"]:
@@ -108,7 +131,8 @@ def run(args):
     m = params["mesh"]
     spec = MeshSpec(thickness=m["thickness"], height=m["height"], space=m["space"], rim=m["rim"],
                     face=m["face"], n_teeth=n_teeth,
-                    fillet_width=params["fillet_width"] * mi["module"], refinement=params["refinement"])
+                    fillet_max_slope=math.radians(params["fillet_max_slope"]),
+                    refinement=params["refinement"])
     t0 = time.perf_counter()
     try:
         bc, sector = hypoid_compliance(
@@ -117,7 +141,7 @@ def run(args):
             clamp_cut_faces=params["clamp_cut_faces"], element=params["element"],
             intorder=params["quadrature_order"], member=args.member, root_lift=lifts,
             max_offset=params["max_offset"], full_ring_correction=params["full_ring_correction"],
-            progress=progress)
+            fillets=fillets, progress=progress)
     except ValueError as exc:
         raise ConfigError(f"hypoid-compliance {args.member}: {exc}") from exc
     wall = time.perf_counter() - t0
@@ -144,6 +168,17 @@ def run(args):
         ds["ring_correction_mean_ratio"] = variable(
             np.abs(bc.matrix).mean(axis=(1, 2)) / np.abs(uncorrected).mean(axis=(1, 2)), ("offset",), "1",
             "mean |C| of each block with the full-ring correction over that of the sector alone")
+    for side_name, side in (("loaded", sector.pair.hi if sector.pair.sign_drive > 0 else sector.pair.lo),
+                            ("opposite", sector.pair.lo if sector.pair.sign_drive > 0 else sector.pair.hi)):
+        if side.fillet is not None:
+            vdim = "flank_v" if side_name == "loaded" else "opposite_v"
+            ds[f"fillet_deviation_{side_name}"] = variable(
+                side.fillet.deviation, (vdim,), "m", f"largest lateral distance between the "
+                f"generated root fillet of the {side_name} flank and the meshed tooth side below its "
+                "cap, per grid column")
+            ds[f"fillet_cap_u_{side_name}"] = variable(
+                side.fillet.u_cap, (vdim,), "1", f"grid u below which the {side_name} side leaves "
+                "the fillet and runs straight to the slot bottom")
     ds["time_wall"] = variable(wall, (), "s", "wall time of the compliance computation")
     ds["peak_memory"] = variable(peak, (), "By", "peak resident memory of the stage process")
     ds.attrs.update(member=args.member, loaded_side=params["side"], support=sector.support.kind,
@@ -154,6 +189,8 @@ def run(args):
                     loaded_side_sign=int(sector.pair.sign_drive),
                     facet_quadrature_order=int(sector.timing["facet_quadrature_order"]),
                     root_line_mismatch=float(sector.pair.root_mismatch),
+                    fillet_loaded=fillet_status[params["side"]],
+                    fillet_opposite=fillet_status["coast" if params["side"] == "drive" else "drive"],
                     geometry_sha256=config_hash({"drive": drive.position.round(12).tolist(),
                                                  "coast": coast.position.round(12).tolist()}))
     write_artefact(ds, args.out, title=f"FE bulk compliance of the hypoid {args.member}",
