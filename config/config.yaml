@@ -48,6 +48,12 @@ spur:
     n_figure_cycles: 2
     plane_strain: false
     roll_offset: 0.0
+    coupling:
+      plane: stress
+      refinement: 1.0
+      n_radii: 13
+      patch: 0.25
+      convergence: true
     limits:
       mesh_relative_difference: 0.15
       ky_correlation: 0.95

@@ -56,7 +56,8 @@ def test_mean_mesh_stiffness_against_iso(verification):
     "the FE bodies couple adjacent loaded teeth (a load on one tooth deflects its neighbour), which "
     "lowers the double-contact stiffness by ~20 % below the sum of the single pairs; the classical "
     "PEM adds independent pairs. Per pair FE and PEM agree within 3 %, the FE sum of single pairs "
-    "is within 5 % of the PEM mesh stiffness (docs/verification_spur.md)"))
+    "is within 5 % of the PEM mesh stiffness, and the PEM with the neighbour coupling of an "
+    "independent whole-gear plane FE is within 1 % of the FE (docs/verification_spur.md)"))
 def test_mean_mesh_stiffness_against_potential_energy(verification):
     assert abs(float(verification["mesh_difference_pem"])) <= 0.15
 
@@ -122,3 +123,56 @@ def test_single_double_alternation_at_contact_ratio_boundaries(verification):
     assert float(verification["alternation_torque"]) == pytest.approx(1.05)
     assert float(verification["alternation_error"]) <= 0.02
 
+
+
+def test_coupled_pem_reproduces_the_fe_coupling(verification):
+    """Independent check of the coupling (docs/verification_spur.md): the classical PEM with the
+    whole-gear plane-FE neighbour responses of both members between the loaded pairs comes close
+    to the FE-LTCA mean and reproduces its double-contact reduction; single contact is unchanged."""
+    v = verification
+    coupled = v["pem_mesh_stiffness_coupled"]
+    assert coupled.attrs["units"] == "N m-1"
+    assert v["plane_fe_pinion_cross_compliance"].attrs["units"] == "m2 N-1"
+    assert np.all(np.isfinite(coupled.values)) and np.all(coupled.values > 0)
+    k_c = float(v["pem_mean_mesh_stiffness_coupled"])
+    assert k_c < float(v["pem_mean_mesh_stiffness_shared_disc"]) < float(v["pem_mean_mesh_stiffness"])
+    assert abs(float(v["mesh_difference_pem_coupled"])) <= 0.05
+    assert float(v["pem_double_contact_coupling"]) == pytest.approx(float(v["double_contact_coupling"]),
+                                                                    abs=0.03)
+    one = v["theory_pairs_in_contact"].values == 1
+    assert np.allclose(coupled.values[one], v["pem_mesh_stiffness"].values[one], rtol=1e-12)
+    by_plane = v["pem_mean_mesh_stiffness_coupled_by_plane"].values
+    assert abs(by_plane[1] / by_plane[0] - 1) < 0.01
+    conv = v["plane_fe_convergence"].values
+    assert np.all(np.isfinite(conv)) and np.all(np.abs(conv) < 1e-3)
+
+
+def test_plane_fe_neighbour_response_matches_the_3d_fe(chain, verification):
+    """The 3-D FE's adjacent-tooth blocks (whole-gear corrected sector) for a uniform line load
+    across the face, read as the face average, against the whole-gear plane FE at the mid-flank
+    grid row: within 3 % of plane stress for both neighbours of both members."""
+    from scipy.interpolate import RectBivariateSpline
+
+    from hypoidlab.contact.fe import BulkCompliance
+
+    work = chain["work"]
+    geo, comp = read_artefact(work / "geometry.nc"), read_artefact(work / "compliance.nc")
+    mid = verification["plane_fe_mid_flank_radius"].values
+    for im, tag in enumerate(("pinion", "gear")):
+        bc = BulkCompliance.from_dataset(comp, prefix=f"{tag}_")
+        nu, nv = bc.grid_shape
+        pos = geo[f"{tag}_position"].values
+        radius = np.hypot(pos[:, 0, 0], pos[:, 0, 1])
+        row = int(np.argmin(np.abs(radius - mid[im])))
+        z = pos[0, :, 2]
+        w = np.zeros(nv)
+        w[:-1] += 0.5 * np.diff(z)
+        w[1:] += 0.5 * np.diff(z)  # trapezoid weights: a uniform line load of 1 N/m
+        table = verification[f"plane_fe_{tag}_cross_compliance"]
+        radii = table[f"{tag}_load_radius"].values
+        for o in (-1, 1):
+            blk = bc.block(o).reshape(nu, nv, nu, nv)[row, :, row, :]
+            c3 = float(w @ blk @ w) / (z[-1] - z[0])
+            c2 = RectBivariateSpline(radii, radii, table.sel(plane_state="stress", coupling_offset=o).values)
+            c_stress = float(c2.ev(radius[row], radius[row]))
+            assert c3 == pytest.approx(c_stress, rel=0.03), (tag, o)

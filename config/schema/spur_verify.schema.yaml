@@ -58,6 +58,52 @@ properties:
       added to the meshing artefact's roll coordinate to obtain the absolute pinion angle of
       docs/conventions.md (tooth 0 symmetric about +y at zero); 0 for artefacts that follow the
       convention (rad)
+  coupling:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      diagnostic coupled potential energy method (no acceptance limit): the neighbour-tooth cross
+      compliance of each member from a whole-gear plane-elasticity FE (bore clamped, 9-node
+      quadrilaterals; hypoidlab.reference.plane_fe) is added between the loaded pairs of the
+      classical model (docs/verification_spur.md)
+    properties:
+      plane:
+        enum: [stress, strain]
+        default: stress
+        description: >
+          plane state of the coupled mesh stiffness (both are computed and stored; plane stress
+          matches the literature's potential energy model) (dimensionless switch)
+      refinement:
+        type: number
+        minimum: 0.5
+        maximum: 4.0
+        default: 1.0
+        description: >
+          factor on the element counts of the plane mesh (1 = 4 elements across a tooth, 10 along
+          each tooth outline, 2 on the neck, 4 in the rim radially, 9-node quadrilaterals) (1)
+      n_radii:
+        type: integer
+        minimum: 5
+        maximum: 41
+        default: 13
+        description: >
+          flank radii of the cross-compliance table per member, equally spaced from the start of
+          the active profile to the tip (1)
+      patch:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.25
+        description: >
+          half arc length of the load and readout segment along the flank, in modules (the 3-D
+          FE's patch_profile) (1)
+      convergence:
+        type: boolean
+        default: false
+        description: >
+          also compute the mid-flank neighbour response on the 1.5x and 2x refined plane meshes
+          and store its change (a few seconds) (dimensionless switch)
   limits:
     type: object
     additionalProperties: false

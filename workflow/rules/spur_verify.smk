@@ -10,7 +10,8 @@ rule spur_verify:
         meshing=f"{R}/spur/meshing.nc",
         refined=f"{R}/spur/meshing_refined.nc",
         schema=schema("spur_verify"),
-        code=src("reference", "meshing.py", "geometry/spur.py", "stages/spur_verify.py"),
+        code=src("reference", "reference/plane_fe.py", "contact/fe.py", "meshing.py", "geometry/spur.py",
+                 "stages/spur_verify.py"),
     output:
         f"{R}/spur/verification.nc",
     params:

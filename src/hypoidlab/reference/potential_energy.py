@@ -407,8 +407,11 @@ def disc_torsion_compliance(tooth: ToothData) -> float:
 
         c_t = r_b² (1/r_int² − 1/r_f²) / (4π G b),   G = E/(2(1 + ν)).
 
-    Every tooth of the member moves by this amount whichever tooth carries the load, so it is a
-    lower bound of the tooth-to-tooth coupling compliance (the local rim deformation comes on top).
+    This is the axisymmetric (torque) part of the body's response to a load on one tooth; the
+    rest decays around the circumference. For the adjacent teeth it is a lower bound of the
+    tooth-to-tooth coupling compliance: the whole-gear plane FE (:mod:`hypoidlab.reference.plane_fe`)
+    moves the adjacent tooth of the verification pair by 2.1–2.2 times it, the opposite tooth by
+    only 0.3–0.4 times it (docs/verification_spur.md).
     """
     g_mod = tooth.E / (2 * (1 + tooth.nu))
     return tooth.rb**2 * (1 / tooth.bore_radius**2 - 1 / tooth.rf**2) / (4 * math.pi * g_mod * tooth.b)

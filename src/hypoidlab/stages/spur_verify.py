@@ -12,10 +12,15 @@ Acceptance numbers (docs/verification_spur.md):
   * single/double contact boundaries of the FE load sharing vs the contact-ratio boundaries,
     error as a fraction of the mesh period;
   * mean TVMS of the base vs the refined FE mesh (convergence).
+
+Diagnostics without a limit explain the potential-energy comparison, among them the coupled
+potential energy method: the classical pair compliances plus the neighbour-tooth cross compliance
+of a whole-gear plane FE of each member (``reference.plane_fe``, section ``coupling``).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import sys
 
@@ -26,7 +31,8 @@ from ..io import ArtefactError
 REFERENCES = (
     "Yang & Lin 1987 J. Mech. Transm. Autom. Des. 109:189; Tian 2004 MSc thesis U. Alberta; "
     "Chaari et al. 2009 Eur. J. Mech. A/Solids 28:461; Sainsot, Velex & Duverger 2004 J. Mech. Des. "
-    "126:748; Kuang & Yang 1992 ASME DE-Vol. 43-1; ISO 6336-1:2019 clause 9"
+    "126:748; Kuang & Yang 1992 ASME DE-Vol. 43-1; ISO 6336-1:2019 clause 9; Timoshenko & Goodier "
+    "1970 Theory of Elasticity (plane stress/strain, annulus torsion)"
 )
 
 KIND = "spur_verification"
@@ -180,6 +186,63 @@ def theoretical_boundaries(xi_start: float, xi_end: float, rb1: float, base_roll
             "out": np.array([np.mod(xi_end / rb1 - base_roll_offset, period)])}
 
 
+@functools.lru_cache(maxsize=8)
+def _member_cross_compliance(gear, data, member, **kw):
+    """:func:`hypoidlab.reference.plane_fe.member_cross_compliance`, cached on its (frozen,
+    hashable) arguments: repeated verifications of one pair in a process reuse the plane models.
+    The returned tables are shared; they are only read."""
+    from ..reference import plane_fe as pf
+
+    return pf.member_cross_compliance(gear, data, member, **kw)
+
+
+def coupled_pem(pair, data, xi, in_contact, plane_strain: bool, coupling: dict) -> dict:
+    """Diagnostic coupled potential energy method (``reference.plane_fe``): the classical pair
+    compliances on the diagonal, the whole-gear plane-FE neighbour responses of both members
+    between the loaded pairs, k = 1ᵀ C⁻¹ 1, for both plane states.
+
+    ``pair``: SpurPair-like (members with the SpurGear attributes), ``data``: its PairData,
+    ``xi``/``in_contact``: theoretical contacts (roll × consecutive pinion teeth), ``coupling``:
+    the validated ``spur.verify.coupling`` section. Returns a dict of arrays and tables.
+    """
+    import time
+
+    from ..reference import plane_fe as pf
+
+    t0 = time.perf_counter()
+    n_max = int(np.asarray(in_contact).sum(axis=1).max(initial=1))
+    reach = max(2, n_max - 1)
+    offsets = [o for o in range(-reach, reach + 1) if o != 0]
+    members = {"pinion": pf.as_spur_gear(pair.pinion, "pinion"), "gear": pf.as_spur_gear(pair.gear, "gear")}
+    cross = {}
+    for plane in pf.PLANE_STATES:
+        for tag, gear in members.items():
+            cross[(tag, plane)] = _member_cross_compliance(
+                gear, data, tag, plane=plane, refinement=coupling["refinement"],
+                n_radii=coupling["n_radii"], offsets=tuple(offsets), patch=coupling["patch"] * gear.m)
+    k_by_plane = {plane: pf.mesh_stiffness_coupled(data, xi, in_contact, cross[("pinion", plane)],
+                                                   cross[("gear", plane)], plane_strain=plane_strain)[0]
+                  for plane in pf.PLANE_STATES}
+    mid = {tag: 0.5 * (cross[(tag, "stress")].radii[0] + cross[(tag, "stress")].radii[-1])
+           for tag in members}
+    mid_values = np.array([[[float(cross[(tag, plane)].at(o, mid[tag], mid[tag])) for o in offsets]
+                            for plane in pf.PLANE_STATES] for tag in members])
+    conv = np.full((2, 2), np.nan)
+    if coupling["convergence"]:
+        plane = coupling["plane"]
+        for im, (tag, gear) in enumerate(members.items()):
+            base = float(cross[(tag, plane)].at(1, mid[tag], mid[tag]))
+            for ir, factor in enumerate((1.5, 2.0)):
+                model = pf.gear_model(gear, plane=plane, refinement=factor * coupling["refinement"])
+                fine = pf.cross_compliance(model, [mid[tag]], [1], coupling["patch"] * gear.m, tag)
+                conv[im, ir] = float(fine.values[0, 0, 0]) / base - 1.0
+    return {"cross": cross, "offsets": np.array(offsets), "k_by_plane": k_by_plane,
+            "k": k_by_plane[coupling["plane"]], "mid_radius": np.array([mid[t] for t in members]),
+            "mid_values": mid_values, "convergence": conv,
+            "dof": np.array([cross[(t, "stress")].ndof for t in members]),
+            "wall_time": time.perf_counter() - t0}
+
+
 # ----------------------------------------------------------------------------------------------
 # the stage
 # ----------------------------------------------------------------------------------------------
@@ -278,6 +341,8 @@ def verify(pair, mesh, refined, params: dict):
     xi_th, in_th = theoretical_contacts(base_xi, data.xi_start, data.xi_end, data.base_pitch)
     pem_mesh, _ = pe.mesh_stiffness(data, xi_th, in_th, plane_strain=ps)
     pem_disc = pe.mesh_stiffness_shared_disc(data, xi_th, in_th, plane_strain=ps)
+    cpl = coupled_pem(pair, data, xi_th, in_th, ps, params["coupling"])
+    pem_coupled = cpl["k"]
     ky_mesh, _ = ky.mesh_stiffness(data, xi_th, in_th)
     n_th = in_th.sum(axis=1)
     iso = iso6336.from_pair(data)
@@ -333,6 +398,10 @@ def verify(pair, mesh, refined, params: dict):
     def by_count(curve, n_of_roll):
         return np.array([float(curve[n_of_roll == n].mean()) if np.any(n_of_roll == n) else np.nan
                          for n in counts])
+    coupled_mean = float(pem_coupled.mean())
+    two = n_th == 2
+    pem_double_coupling = (relative_difference(pem_coupled[two].mean(), pem_mesh[two].mean())
+                           if two.any() else float("nan"))
     ref_mean = float(np.asarray(refined["tvms"].values[il_ref], float).mean())
     conv = relative_difference(ref_mean, fe_mean)
     resolution = 1.0 / roll.size
@@ -392,6 +461,37 @@ def verify(pair, mesh, refined, params: dict):
                                                    pe.disc_torsion_compliance(data.gear)]),
                                          ("member",), "m N-1",
                                          "line-of-action compliance of the disc twist, pinion and gear"),
+            "pem_mesh_stiffness_coupled": v(pem_coupled, ("roll",), "N m-1",
+                                            "potential energy mesh stiffness with the whole-gear plane-"
+                                            "FE neighbour-tooth coupling (diagnostic, no limit)"),
+            "pem_mean_mesh_stiffness_coupled": v(coupled_mean, (), "N m-1",
+                                                 "mean of pem_mesh_stiffness_coupled"),
+            "pem_mean_mesh_stiffness_coupled_by_plane": v(
+                np.array([float(cpl["k_by_plane"][p].mean()) for p in ("stress", "strain")]),
+                ("plane_state",), "N m-1", "mean coupled potential energy mesh stiffness with the "
+                "plane-stress and the plane-strain cross compliance"),
+            "mesh_difference_pem_coupled": v(relative_difference(fe_mean, coupled_mean), (), "1",
+                                             "mean FE mesh stiffness / mean coupled potential energy "
+                                             "mesh stiffness - 1 (diagnostic, no limit)"),
+            "pem_coupled_vs_classical": v(relative_difference(coupled_mean, pem_mean), (), "1",
+                                          "mean coupled / mean classical potential energy mesh "
+                                          "stiffness - 1"),
+            "pem_double_contact_coupling": v(pem_double_coupling, (), "1",
+                                             "mean coupled / mean classical potential energy mesh "
+                                             "stiffness - 1 where the contact ratio gives two pairs"),
+            "plane_fe_mid_flank_radius": v(cpl["mid_radius"], ("member",), "m",
+                                           "mid-flank radius (middle of the active profile)"),
+            "plane_fe_mid_flank_cross_compliance": v(
+                cpl["mid_values"], ("member", "plane_state", "coupling_offset"), "m2 N-1",
+                "whole-gear plane FE: line-of-action displacement of the neighbour tooth's flank at "
+                "mid-flank per unit line load at mid-flank of tooth 0 (positive away from its mate)"),
+            "plane_fe_convergence": v(cpl["convergence"], ("member", "plane_refinement"), "1",
+                                      "mid-flank c_+1 on the refined plane mesh / base mesh - 1 "
+                                      "(nan when not computed)"),
+            "plane_fe_dof": v(cpl["dof"].astype(np.int32), ("member",), "1",
+                              "degrees of freedom of the whole-gear plane FE model"),
+            "plane_fe_wall_time": v(float(cpl["wall_time"]), (), "s",
+                                    "wall time of the plane FE models and the coupled PEM"),
             "fe_independent_pairs_mean": v(indep_mean, (), "N m-1",
                                            "mean of fe_independent_pairs_stiffness"),
             "mesh_difference_pem_independent_pairs": v(d_indep, (), "1", "mean FE sum of single-pair "
@@ -440,8 +540,29 @@ def verify(pair, mesh, refined, params: dict):
                 "load": v(loads, ("load",), "N m", "gear (output) torque of the meshing artefact"),
                 "member": v(np.array(["pinion", "gear"]), ("member",), "1", "gear pair member"),
                 "pairs_in_contact": v(counts.astype(np.int32), ("pairs_in_contact",), "1",
-                                      "number of pairs in contact from the contact ratio")},
+                                      "number of pairs in contact from the contact ratio"),
+                "plane_state": v(np.array(["stress", "strain"]), ("plane_state",), "1",
+                                 "plane state of the whole-gear plane FE"),
+                "coupling_offset": v(cpl["offsets"].astype(np.int32), ("coupling_offset",), "1",
+                                     "tooth offset of the responding tooth from the loaded tooth 0 "
+                                     "(tooth o = tooth 0 turned by 2 pi o / z)"),
+                "plane_refinement": v(np.array([1.5, 2.0]), ("plane_refinement",), "1",
+                                      "refinement factor of the plane mesh over the base mesh")},
     )
+    for tag in ("pinion", "gear"):
+        radii = cpl["cross"][(tag, "stress")].radii
+        ds = ds.assign_coords({
+            f"{tag}_load_radius": v(radii, (f"{tag}_load_radius",), "m",
+                                    f"{tag} flank radius of the line load (tooth 0)"),
+            f"{tag}_read_radius": v(radii, (f"{tag}_read_radius",), "m",
+                                    f"{tag} flank radius of the readout (tooth offset)")})
+        ds[f"plane_fe_{tag}_cross_compliance"] = v(
+            np.stack([cpl["cross"][(tag, p)].values for p in ("stress", "strain")]),
+            ("plane_state", "coupling_offset", f"{tag}_load_radius", f"{tag}_read_radius"), "m2 N-1",
+            f"whole-gear plane FE cross compliance of the {tag}: displacement along the line of action "
+            "(positive away from the mating flank) of the drive flank of tooth offset at read radius "
+            "per unit line load (N/m) along the normal at load radius of tooth 0; divide by the face "
+            "width for m/N")
     for name in ("bending", "shear", "axial", "foundation"):
         for tag in ("pinion", "gear"):
             ds[f"pem_{tag}_{name}_stiffness"] = v(1.0 / comp[tag][name], ("path",), "N m-1",
@@ -467,6 +588,8 @@ ROWS = [
     ("FE single pair vs PEM on path (rel.)", "pair_difference_pem", 1.0, "1", None),
     ("FE double contact / sum of pairs - 1", "double_contact_coupling", 1.0, "1", None),
     ("FE vs PEM with shared disc twist", "mesh_difference_pem_shared_disc", 1.0, "1", None),
+    ("mean PEM with plane-FE coupling", "pem_mean_mesh_stiffness_coupled", 1e-6, "MN/m", None),
+    ("FE vs PEM with plane-FE coupling", "mesh_difference_pem_coupled", 1.0, "1", None),
     ("FE vs KY single pair corr.", "ky_correlation", 1.0, "1", "passed_ky_correlation"),
     ("FE vs KY single pair mean (rel.)", "ky_mean_difference", 1.0, "1", "passed_ky_mean"),
     ("alternation error / period", "alternation_error", 1.0, "1", "passed_alternation"),
