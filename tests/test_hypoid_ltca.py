@@ -337,6 +337,17 @@ def test_ced_from_load_centre_displacements(spur, base):
     assert half_space_factor(model) == pytest.approx(compliance_factor(E, NU, E, NU), rel=1e-12)
     d = res.ced_contact_discrepancy
     np.testing.assert_allclose(d, res.ced_separation_term + res.ced_gap_term, rtol=0, atol=1e-12)
+    # against each pair's own TE: the pair in rigid contact has offset 0, every other one > 0; the
+    # pairwise TE CED is never above the mesh's, and equals it where one pair carries the load
+    off = res.pair_offset
+    np.testing.assert_allclose(np.nanmin(off, axis=1), 0.0, rtol=0, atol=1e-12)
+    assert np.all(off[np.isfinite(off)] >= -1e-12)
+    assert np.all(res.ced_te_pairs <= res.roll.ced * (1 + 1e-12))
+    one = (res.roll.pair_force > 0).sum(-1) == 1
+    assert np.count_nonzero(one) > 0
+    np.testing.assert_allclose(res.ced_te_pairs[one], res.roll.ced[one], rtol=1e-12)
+    np.testing.assert_allclose(res.ced_contact_pair_discrepancy,
+                               res.ced_contact / res.ced_te_pairs - 1.0, rtol=0, atol=1e-15)
     # a pair carries load ⇒ its load centre has an approach; unloaded pairs have none
     loaded = res.roll.pair_force > 0
     assert np.all(np.isfinite(res.centre_approach[loaded])) and np.all(np.isnan(res.centre_approach[~loaded]))

@@ -147,6 +147,8 @@ class HypoidLTCAResult:
     centre_gap: np.ndarray = None  # (load, roll, pair) m, w_a + s_a − h_a θ
     ced_separation_term: np.ndarray = None  # (load, roll) −Σ (T_a/T) s_a/(h_a θ)
     ced_gap_term: np.ndarray = None  # (load, roll) Σ (T_a/T) g_a/(h_a θ)
+    pair_offset: np.ndarray = None  # (roll, pair) rad, min_k s_k/h_k: the pair's own TE below the mesh's
+    ced_te_pairs: np.ndarray = None  # (load, roll) m, λ_g Σ_a (T_a/T)(θ − pair_offset_a)
     timing: dict = None  # wall/CPU s: geometry (once for all loads), solve (per load)
 
     @property
@@ -162,6 +164,12 @@ class HypoidLTCAResult:
     def ced_contact_discrepancy(self) -> np.ndarray:
         """(CED_contact − CED_TE) / CED_TE = separation term + gap term (exactly)."""
         return (self.ced_contact - self.roll.ced) / self.roll.ced
+
+    @property
+    def ced_contact_pair_discrepancy(self) -> np.ndarray:
+        """(CED_contact − CED_TE,pairs) / CED_TE,pairs: displacement-based CED against each loaded
+        pair's own loaded-minus-unloaded TE, combined by the pairs' torque shares."""
+        return (self.ced_contact - self.ced_te_pairs) / self.ced_te_pairs
 
 
 def _edge_masks(shape: tuple[int, int]) -> dict[str, np.ndarray]:
@@ -334,8 +342,9 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
     gap_arr = np.full((nr, npair, *shp), np.inf)
     closure_out = np.full(nr, np.inf)
     c_w, c_s, c_g = (np.full((nl, nr, npair), np.nan) for _ in range(3))
-    ced_contact = np.zeros((nl, nr))
+    ced_contact, ced_pairs = np.zeros((nl, nr)), np.zeros((nl, nr))
     term_s, term_g = np.zeros((nl, nr)), np.zeros((nl, nr))
+    offset = np.full((nr, npair), np.nan)
     theta_max = rr.theta.max(axis=0)
     surf = model.geo.surface
     K = half_space_factor(model)
@@ -357,6 +366,9 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
             S, _, _ = surf.evaluate(g.u_gear, g.v_gear)
             gear_pt[j, a] = S.reshape(*shp, 3)
             gap_arr[j, a] = g.s.reshape(shp)
+            touch = np.isfinite(g.s) & (g.h > 0)
+            if np.any(touch):  # the gear rotation that closes this pair alone: its own unloaded TE
+                offset[j, a] = float(np.min(g.s[touch] / g.h[touch]))
         for il, T in enumerate(torques):
             t0 = (time.perf_counter(), time.process_time())
             res = model.results[(j, float(T))]
@@ -382,6 +394,7 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
             ok = np.isfinite(wA)
             share = TA[ok] / T
             ced_contact[il, j] = res.lambda_gear * float(share @ (wA[ok] / hA[ok]))
+            ced_pairs[il, j] = res.lambda_gear * float(share @ (sol.theta - offset[j, ok]))
             term_s[il, j] = -float(share @ (sA[ok] / (hA[ok] * sol.theta)))
             term_g[il, j] = float(share @ (gA[ok] / (hA[ok] * sol.theta)))
             for e, name in enumerate(EDGES[:4]):
@@ -403,7 +416,7 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
     rr.pinion_teeth = model.sense * rr.pinion_teeth  # logical numbering for contact_ratio
     return HypoidLTCAResult(rr, ced_node, ced_peak, sigma, edge_force, rr.force_map, pressure, gear_pt,
                             gap_arr, closure_out, teeth_body, ced_contact, c_w, c_s, c_g, term_s, term_g,
-                            timing={"geometry": geo_clock, "solve": solve_clock})
+                            offset, ced_pairs, timing={"geometry": geo_clock, "solve": solve_clock})
 
 
 def projected_plane(points_body: np.ndarray, gear_blank=None) -> np.ndarray:

@@ -254,6 +254,9 @@ def plot_ced_check(ds):
     T = ds["load"].values
     has_centre = "ced_contact" in ds
     axes[0].plot(T, ds["ced"].values.mean(1) * TO_MICROMETRE, "-o", ms=3, label="from TE, λ_g θ")
+    if "ced_te_pairs" in ds:
+        axes[0].plot(T, ds["ced_te_pairs"].values.mean(1) * TO_MICROMETRE, "--^", ms=3,
+                     label="from each pair's own TE")
     if has_centre:
         axes[0].plot(T, ds["ced_contact"].values.mean(1) * TO_MICROMETRE, "-D", ms=3,
                      label="displacement at load centres")
@@ -269,6 +272,9 @@ def plot_ced_check(ds):
                      label="part: separations at centres")
         axes[1].plot(T, ds["ced_gap_term"].values.mean(1) * 100, ":", color="0.3",
                      label="part: gaps at centres")
+    if "ced_contact_pair_discrepancy" in ds:
+        axes[1].plot(T, ds["ced_contact_pair_discrepancy"].values.mean(1) * 100, "-^", ms=3,
+                     color=COLOURS[5], label="load centres vs pairs' own TE, mean")
     axes[1].plot(T, ds["ced_discrepancy"].values.mean(1) * 100, "-s", ms=3, color=COLOURS[2],
                  label="patch average, mean")
     axes[1].axhspan(-2, 2, color="0.9", zorder=0)
@@ -296,4 +302,7 @@ def summary_table(ds) -> list[dict]:
         })
         if "ced_contact_discrepancy" in ds:
             rows[-1]["ced_contact_vs_te_pct"] = float(ds["ced_contact_discrepancy"].values[il].mean() * 100)
+        if "ced_contact_pair_discrepancy" in ds:
+            rows[-1]["ced_contact_vs_pair_te_pct"] = float(
+                ds["ced_contact_pair_discrepancy"].values[il].mean() * 100)
     return rows

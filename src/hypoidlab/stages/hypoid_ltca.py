@@ -157,6 +157,14 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
                                 "-sum_a (T_a/T) s_a/(h_a theta)"),
         "ced_gap_term": (("load", "roll"), res.ced_gap_term, "1", "part of ced_contact_discrepancy from "
                          "the loaded gaps at the load centres, sum_a (T_a/T) g_a/(h_a theta)"),
+        "ced_te_pairs": (("load", "roll"), res.ced_te_pairs, "m", "CED from each loaded pair's own "
+                         "loaded-minus-unloaded TE, lambda_g sum_a (T_a/T)(theta - pair_unloaded_offset_a)"),
+        "ced_contact_pair_discrepancy": (("load", "roll"), res.ced_contact_pair_discrepancy, "1",
+                                         "(ced_contact - ced_te_pairs)/ced_te_pairs"),
+        "pair_unloaded_offset": (("roll", "pair"), res.pair_offset, "rad",
+                                 "gear rotation closing each pair's smallest unloaded separation, "
+                                 "min_k s_k/h_k: how far the pair's own unloaded TE lies below the mesh's "
+                                 "(0 for the pair in rigid contact; nan: the pair cannot touch)"),
         "centre_approach": (p3, np.nan_to_num(res.centre_approach), "m", "elastic approach of both members "
                             "at each pair's load centre along its normal, w_a (0: pair not loaded)"),
         "centre_separation": (p3, np.nan_to_num(res.centre_separation), "m", "unloaded separation at "
@@ -219,6 +227,7 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
         max_torque_residual=float(rr.torque_residual.max()), max_kkt_residual=float(rr.kkt_residual.max()),
         max_abs_ced_discrepancy=float(np.abs(res.ced_discrepancy).max()),
         max_abs_ced_contact_discrepancy=float(np.abs(res.ced_contact_discrepancy).max()),
+        max_abs_ced_contact_pair_discrepancy=float(np.abs(res.ced_contact_pair_discrepancy).max()),
         cells_per_pair=int(model.geo.n_nodes), pairs=int(model.n_pairs), **fe,
         edges=",".join(EDGES), plane_axes="L (along the gear pitch generatrix, toward the heel), "
         "h (normal to it, toward the tip), from the calculation point",
