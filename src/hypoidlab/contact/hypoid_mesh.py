@@ -356,7 +356,7 @@ def flank_pair(drive, coast, root_lift: tuple[float, float] = (0.0, 0.0), tol: f
     ``root_lift`` = (drive, coast) heights (m) of each grid's lower boundary (u = 0) above the root
     cone, measured along the profile line: a side's root line without a fillet. ``fillets`` =
     (drive, coast) fillet grids (m, nv, 3) from the flank junction down to the slot bottom, or None;
-    a side with a fillet has the slot bottom (the fillet's last row) as its root line and follows
+    a side with a fillet has the slot bottom (the fillet's lowest point) as its root line and follows
     the fillet down to the cap angle ``max_slope`` (:class:`Fillet`). ``tol``: allowed mismatch of
     the root/face lines relative to the grid's radial size. Raises ValueError naming the mismatch,
     or if the flanks cross.
@@ -379,7 +379,7 @@ def flank_pair(drive, coast, root_lift: tuple[float, float] = (0.0, 0.0), tol: f
         rc, urc = profiles[1].zr_bottom, profiles[1].u_bottom
     scale = float(np.hypot(*np.asarray(drive.position)[..., :2].transpose(2, 0, 1)).max())
 
-    def lines_at(lines, v_from, v_to):  # the lines are affine in L: linear inter/extrapolation
+    def lines_at(lines, v_from, v_to):  # linear interpolation; beyond the ends the mean slope
         k = (lines[-1] - lines[0]) / (v_from[-1] - v_from[0])
         base = np.stack([np.interp(v_to, v_from, lines[:, c]) for c in range(2)], -1)
         out = np.where((v_to < v_from[0])[:, None], lines[0] + (v_to - v_from[0])[:, None] * k, base)
