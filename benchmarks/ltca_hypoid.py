@@ -71,7 +71,7 @@ def main(argv=None):
     from hypoidlab.config import validate
     from hypoidlab.contact.hypoid_ltca import HypoidLTCAModel, run_hypoid_ltca
     from hypoidlab.contact.ltca import contact_compliance
-    from hypoidlab.contact.separation import PairGeometry
+    from hypoidlab.contact.separation import FlankSurface, PairGeometry
     from hypoidlab.io import read_artefact
     from hypoidlab.stages.hypoid_ltca import grid_of, member_compliance, placement_of
 
@@ -112,15 +112,16 @@ def main(argv=None):
     side = lt["side"]
     z1, z2 = int(surfaces.attrs["z1"]), int(surfaces.attrs["z2"])
     gp, gg = grid_of(surfaces, "pinion", side), grid_of(surfaces, "gear", side)
-    geo = PairGeometry(gp, gg, placement_of(surfaces, "pinion", side, z1),
+    cells = FlankSurface(gp).resample(lt["contact_refinement"])  # as the stage: contact cells
+    geo = PairGeometry(cells, gg, placement_of(surfaces, "pinion", side, z1),
                        placement_of(surfaces, "gear", side, z2))
     E, nu = float(blank["youngs_modulus"]), float(blank["poisson_ratio"])
     t0 = time.perf_counter()
-    contact = contact_compliance(gp, E, nu, E, nu, near=lt["contact_near"], order=lt["contact_order"])
+    contact = contact_compliance(cells, E, nu, E, nu, near=lt["contact_near"], order=lt["contact_order"])
     out["contact_compliance_time_s"] = time.perf_counter() - t0
 
     def make_model(backend="compiled"):
-        g = PairGeometry(gp, gg, placement_of(surfaces, "pinion", side, z1),
+        g = PairGeometry(cells, gg, placement_of(surfaces, "pinion", side, z1),
                          placement_of(surfaces, "gear", side, z2))
         g.surface.backend = g.pin_surface.backend = backend
         return HypoidLTCAModel(g, comps["pinion"], comps["gear"], contact, n_pairs=lt["n_pairs"],

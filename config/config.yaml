@@ -122,6 +122,7 @@ hypoid:
     n_pairs: 5
     side: drive
     separation_cutoff: 3.0e-05
+    contact_refinement: 1
     contact_near: 2
     contact_order: 6
     single_pair: false

@@ -118,6 +118,7 @@ hypoid:
     n_pairs: 5
     side: drive
     separation_cutoff: 3.0e-05
+    contact_refinement: 1
     contact_near: 1
     contact_order: 4
     single_pair: false

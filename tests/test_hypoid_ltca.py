@@ -391,3 +391,29 @@ def test_missing_pinion_tip_is_an_error(base):
     surf, _, pair = _fake_inputs(base[0])
     with pytest.raises(ArtefactError, match="pinion_drive_u_tip"):
         boundary_from(surf, pair, "drive")
+
+
+def test_refined_contact_cells_lie_on_the_flank():
+    """``FlankSurface.resample``: the cells of a refined contact grid are points of the flank
+    spline (the old nodes reproduced exactly, the new ones within the spline's interpolation error
+    of the exact surface), with outward normals, curvatures and tributary areas of the surface."""
+    from hypoidlab.contact.hypoid_mesh import SyntheticBevel
+    from hypoidlab.contact.separation import FlankSurface
+
+    sb = SyntheticBevel(twist=6.0)
+    coarse = sb.flank(1, 11, 15, u0=0.1)
+    exact = sb.flank(1, 21, 29, u0=0.1)  # the same parameters split in two
+    surf = FlankSurface(coarse)
+    assert surf.resample(1) is coarse
+    fine = surf.resample(2)
+    np.testing.assert_allclose(fine.u, exact.u, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(fine.v, exact.v, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(fine.position[::2, ::2], coarse.position, rtol=0, atol=1e-12)
+    scale = float(np.abs(exact.position).max())
+    assert np.abs(fine.position - exact.position).max() < 2e-7 * scale
+    assert np.abs(fine.normal - exact.normal).max() < 5e-5
+    assert np.all(np.einsum("ijk,ijk->ij", fine.normal, exact.normal) > 0.9999)
+    assert fine.area.sum() == pytest.approx(exact.area.sum(), rel=1e-8)
+    np.testing.assert_allclose(fine.kappa1, exact.kappa1, rtol=0, atol=0.01 * np.abs(exact.kappa1).max())
+    with pytest.raises(ValueError, match="factor must be >= 1"):
+        surf.resample(0)

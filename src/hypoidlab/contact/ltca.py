@@ -127,8 +127,11 @@ def contact_compliance(grid, E1: float, nu1: float, E2: float, nu2: float, near:
     nu_, nv_ = grid.shape
     k = compliance_factor(E1, nu1, E2, nu2)
     area = ds * dt
-    C = k * rectangle_integral(s[:, None], t[:, None], s[None, :], t[None, :], ds[None, :],
-                               dt[None, :]) / area[None, :]
+    C = np.empty((s.size, s.size))
+    for r in range(0, s.size, 512):  # row blocks: temporaries of 512 × N, not N × N
+        q = slice(r, r + 512)
+        C[q] = k * rectangle_integral(s[q, None], t[q, None], s[None, :], t[None, :], ds[None, :],
+                                      dt[None, :]) / area[None, :]
     iu, iv = np.divmod(np.arange(s.size), nv_)
     di, dj = np.meshgrid(np.arange(-near, near + 1), np.arange(-near, near + 1), indexing="ij")
     ii = (iu[:, None] + di.ravel()[None, :])
@@ -139,7 +142,9 @@ def contact_compliance(grid, E1: float, nu1: float, E2: float, nu2: float, near:
     acc = patch_mean_integral(s[rows], t[rows], ds[rows], dt[rows], s[cols], t[cols], ds[cols], dt[cols],
                               order)
     C[rows, cols] = k * acc / area[cols]
-    return 0.5 * (C + C.T)
+    C += C.T
+    C *= 0.5
+    return C
 
 
 # ---------------------------------------------------------------------------------------------

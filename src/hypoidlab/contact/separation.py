@@ -42,7 +42,7 @@ from numba import njit
 from scipy.interpolate import NdBSpline, make_interp_spline
 from scipy.spatial import cKDTree
 
-from ..geometry.grid import FlankGrid, rotation_matrix
+from ..geometry.grid import FlankGrid, principal_curvatures, rotation_matrix, tributary_area
 
 
 def axis_rotation(axis, angle: float) -> np.ndarray:
@@ -327,6 +327,32 @@ class FlankSurface:
         """Points S, tangents S_u and S_v at parameter arrays ``u``, ``v`` (body frame)."""
         x = np.column_stack([np.ravel(u), np.ravel(v)])
         return self._spline(x), self._spline(x, nu=(1, 0)), self._spline(x, nu=(0, 1))
+
+    def resample(self, factor: int) -> FlankGrid:
+        """The flank grid with every cell split into ``factor`` × ``factor`` (same boundary,
+        parameters linear between the old nodes): points from the spline, unit normals
+        ±S_u × S_v oriented as the grid's, tributary areas and principal curvatures on the new
+        nodes. ``factor`` = 1 returns the grid itself."""
+        factor = int(factor)
+        if factor < 1:
+            raise ValueError(f"FlankSurface.resample: factor must be >= 1, got {factor}")
+        g = self.grid
+        if factor == 1:
+            return g
+
+        def split(x):
+            t = np.linspace(0.0, 1.0, factor + 1)[:-1]
+            return np.concatenate([(x[:-1, None] + t[None] * np.diff(x)[:, None]).ravel(), x[-1:]])
+
+        u, v = split(np.asarray(g.u, float)), split(np.asarray(g.v, float))
+        U, V = np.meshgrid(u, v, indexing="ij")
+        S, Su, Sv = self.evaluate(U, V)
+        n = np.cross(Su, Sv)
+        n /= np.linalg.norm(n, axis=-1, keepdims=True)
+        sign = np.sign(np.cross(*self.evaluate(g.u[:1], g.v[:1])[1:])[0] @ g.normal[0, 0])
+        pos, nrm = S.reshape(u.size, v.size, 3), (sign * n).reshape(u.size, v.size, 3)
+        k1, k2 = principal_curvatures(pos, nrm, u, v)
+        return FlankGrid(pos, nrm, tributary_area(pos), k1, k2, u, v, g.member, g.side)
 
     def nearest_parameters(self, points):
         """(u, v) of the grid node nearest to each point (initial guess of the projection)."""

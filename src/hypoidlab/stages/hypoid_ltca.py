@@ -106,7 +106,7 @@ def boundary_from(surfaces_ds, pair, side: str):
 def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
     from ..contact.hypoid_ltca import HypoidLTCAModel
     from ..contact.ltca import contact_compliance
-    from ..contact.separation import PairGeometry
+    from ..contact.separation import FlankSurface, PairGeometry
 
     side = params["side"]
     z1, z2 = int(surfaces_ds.attrs["z1"]), int(surfaces_ds.attrs["z2"])
@@ -114,8 +114,12 @@ def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
     pp, pg = placement_of(surfaces_ds, "pinion", side, z1), placement_of(surfaces_ds, "gear", side, z2)
     cp, vp = member_compliance(comp_p, "pinion", gp)
     cg, vg = member_compliance(comp_g, "gear", gg)
-    geo = PairGeometry(gp, gg, pp, pg)
-    contact = contact_compliance(gp, E, nu, E, nu, near=params["contact_near"], order=params["contact_order"])
+    # contact cells: the pinion grid, each cell split contact_refinement² times; the bulk FE
+    # compliance stays on the grid's nodes and is interpolated bilinearly at the cells
+    cells = FlankSurface(gp).resample(params["contact_refinement"])
+    geo = PairGeometry(cells, gg, pp, pg)
+    contact = contact_compliance(cells, E, nu, E, nu, near=params["contact_near"],
+                                 order=params["contact_order"])
     model = HypoidLTCAModel(geo, cp, cg, contact, n_pairs=params["n_pairs"], phi2_ref=0.0,
                             cutoff=params["separation_cutoff"])
     fe = {"pinion_fe_dof": int(vp.attrs.get("dof", 0)), "gear_fe_dof": int(vg.attrs.get("dof", 0))}
@@ -235,11 +239,15 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
     ds = build_meshing(rr.torque, rr.roll, data, attrs, extra)
     gv = surfaces_ds[f"gear_{side}_v"]
     pu, pv = surfaces_ds[f"pinion_{side}_u"], surfaces_ds[f"pinion_{side}_v"]
+    cells = model.geo.pinion  # the contact cells: the pinion grid, refined by contact_refinement
+    factor = round((cells.u.size - 1) / max(model.cp.u.size - 1, 1))
+    pu = (cells.u, dict(pu.attrs, contact_refinement=factor))
+    pv = (cells.v, dict(pv.attrs, contact_refinement=factor))
     ds = ds.assign_coords(
         pair=("pair", np.arange(rr.pair_force.shape[-1]), {"units": "1", "long_name": "tracked tooth pair"}),
         edge=("edge", np.array(EDGES), {"units": "1", "long_name": "flank edge"}),
         plane=("plane", np.array(["L", "h"]), {"units": "1", "long_name": "projected tooth plane axis"}),
-        pinion_u=("pinion_u", pu.values, dict(pu.attrs)), pinion_v=("pinion_v", pv.values, dict(pv.attrs)),
+        pinion_u=("pinion_u", *pu), pinion_v=("pinion_v", *pv),
         gear_v=("gear_v", gv.values, dict(gv.attrs)),
     )
     return ds
