@@ -250,7 +250,7 @@ def plot_pressure(ds, load, positions=None):
 def plot_ced_check(ds):
     """CED from the TE vs the CED from the contact displacements: cycle means over load and the
     discrepancies (load-centre displacements with their two parts, and the patch average)."""
-    fig, axes = plt.subplots(1, 2, figsize=(DOUBLE_COLUMN, 2.4))
+    fig, axes = plt.subplots(1, 2, figsize=(DOUBLE_COLUMN, 3.2))
     T = ds["load"].values
     has_centre = "ced_contact" in ds
     axes[0].plot(T, ds["ced"].values.mean(1) * TO_MICROMETRE, "-o", ms=3, label="from TE, λ_g θ")
@@ -280,8 +280,9 @@ def plot_ced_check(ds):
     axes[1].axhspan(-2, 2, color="0.9", zorder=0)
     axes[1].set_xlabel("gear torque (N m)")
     axes[1].set_ylabel("vs TE CED (%)")
-    axes[1].legend(fontsize="x-small")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0.0, 0.15, 1.0, 1.0))  # the right panel's legend below both panels
+    axes[1].legend(fontsize="x-small", ncol=3, loc="upper center", bbox_to_anchor=(0.5, 0.14),
+                   bbox_transform=fig.transFigure)
     return fig
 
 
