@@ -476,32 +476,40 @@ def elastic_model(hexmesh: HexMesh, E: float, nu: float, clamped_facets: np.ndar
                         {"assembly": t1 - t0, "factorisation": t2 - t1}, solver, upper)
 
 
-def facet_quadrature(model: ElasticModel, facets: np.ndarray, intorder: int = 8):
-    """Quadrature of the traction load on ``facets``.
-
-    Returns ``(S, xq, dxq)``: S list of three sparse (ndof, nq) matrices with
-    S_c[a, q] = φ_a,c(x_q) dA_q (the consistent nodal load of a point force e_c at x_q times the
-    quadrature weight), xq (nq, 3) the global quadrature points, dxq (nq,) the weights (m²).
-    """
-    fb = FacetBasis(model.hexmesh.mesh, ElementVector(ELEMENTS[model.element]()), facets=facets,
-                    intorder=intorder)
+def facet_load_operators(fb, ndof: int) -> list[sp.csr_matrix]:
+    """Consistent nodal loads of point forces at the quadrature points of a vector FacetBasis
+    ``fb``: one sparse (ndof, nq) matrix per direction c with S_c[a, q] = φ_a,c(x_q) w_q (the
+    weight w_q being the facet measure dA or ds of point q)."""
     nf, nq = fb.dx.shape
-    xq = np.asarray(fb.global_coordinates()).reshape(3, -1).T
-    dx = fb.dx.ravel()
-    cols = np.arange(nf * nq).reshape(nf, nq)
+    dim = int(np.asarray(fb.basis[0][0]).shape[0])
+    cols = np.arange(nf * nq).reshape(nf, nq).ravel()
     S = []
-    for c in range(3):
+    for c in range(dim):
         rows_, cols_, data = [], [], []
         for i in range(fb.Nbfun):
             val = np.asarray(fb.basis[i][0])[c]  # (nf, nq)
             if not np.any(val):
                 continue
             rows_.append(np.repeat(fb.element_dofs[i][:, None], nq, axis=1).ravel())
-            cols_.append(cols.ravel())
+            cols_.append(cols)
             data.append((val * fb.dx).ravel())
         S.append(sp.csr_matrix((np.concatenate(data), (np.concatenate(rows_), np.concatenate(cols_))),
-                               shape=(model.ndof, nf * nq)))
-    return S, xq, dx
+                               shape=(ndof, nf * nq)))
+    return S
+
+
+def facet_quadrature(model: ElasticModel, facets: np.ndarray, intorder: int = 8):
+    """Quadrature of the traction load on ``facets``.
+
+    Returns ``(S, xq, dxq)``: S list of three sparse (ndof, nq) matrices with
+    S_c[a, q] = φ_a,c(x_q) dA_q (the consistent nodal load of a point force e_c at x_q times the
+    quadrature weight, :func:`facet_load_operators`), xq (nq, 3) the global quadrature points,
+    dxq (nq,) the weights (m²).
+    """
+    fb = FacetBasis(model.hexmesh.mesh, ElementVector(ELEMENTS[model.element]()), facets=facets,
+                    intorder=intorder)
+    xq = np.asarray(fb.global_coordinates()).reshape(3, -1).T
+    return facet_load_operators(fb, model.ndof), xq, fb.dx.ravel()
 
 
 def boundary_facets_where(mesh, predicate) -> np.ndarray:

@@ -206,24 +206,13 @@ def plane_model(blocks, E: float, nu: float, bore_radius: float, plane: str = "s
 def facet_load_matrix(model: PlaneModel, facets: np.ndarray, intorder: int = 8):
     """Quadrature of tractions on ``facets``: ``(S, xq, wq)`` with S_c (ndof, nq) sparse,
     S_c[a, q] = φ_a,c(x_q) w_q (consistent nodal load of a unit force e_c at x_q times the
-    quadrature weight), xq (nq, 2) the points, wq (nq,) the weights (m per unit thickness)."""
+    quadrature weight, :func:`hypoidlab.contact.fe.facet_load_operators`), xq (nq, 2) the points,
+    wq (nq,) the weights (m per unit thickness)."""
+    from ..contact.fe import facet_load_operators
+
     fb = FacetBasis(model.mesh, ElementVector(ElementQuad2()), facets=facets, intorder=intorder)
-    nf, nq = fb.dx.shape
     xq = np.asarray(fb.global_coordinates()).reshape(2, -1).T
-    cols = np.arange(nf * nq).reshape(nf, nq)
-    S = []
-    for c in range(2):
-        rows_, cols_, data = [], [], []
-        for i in range(fb.Nbfun):
-            val = np.asarray(fb.basis[i][0])[c]
-            if not np.any(val):
-                continue
-            rows_.append(np.repeat(fb.element_dofs[i][:, None], nq, axis=1).ravel())
-            cols_.append(cols.ravel())
-            data.append((val * fb.dx).ravel())
-        S.append(sp.csr_matrix((np.concatenate(data), (np.concatenate(rows_), np.concatenate(cols_))),
-                               shape=(model.ndof, nf * nq)))
-    return S, xq, fb.dx.ravel()
+    return facet_load_operators(fb, model.ndof), xq, fb.dx.ravel()
 
 
 # ----------------------------------------------------------------------------------------------
