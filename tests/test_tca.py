@@ -35,6 +35,14 @@ def _grids(pair, gear, pinion, side, n=(17, 25)):
     return gg, gp, {"gear": ig, "pinion": ip}
 
 
+def _bounded_tca(pair, side, g, p):
+    """TCA of grids g (gear) and p (pinion) on the bounded flanks of the surfaces stage."""
+    bounds = {"gear": S.flank_bounds(g, pair.gear),
+              "pinion": S.flank_bounds(p, pair.pinion, u1=S.PINION_TOP_FRACTION,
+                                       root_lift=pair.pinion.h_fm - pair.gear.h_am)}
+    return T.TCA(pair, side, p, g, bounds=bounds)
+
+
 def test_exact_conjugate_has_zero_te_and_line_contact(design):
     pair, d = design
     side = "drive"
@@ -55,10 +63,7 @@ def test_synthesized_pinion_meets_design_targets(design):
     pair, d = design
     side = "drive"
     g, p = d[side]["gear"], d[side]["pinion"]
-    bounds = {"gear": S.flank_bounds(g, pair.gear),
-              "pinion": S.flank_bounds(p, pair.pinion, u1=S.PINION_TOP_FRACTION,
-                                       root_lift=pair.pinion.h_fm - pair.gear.h_am)}
-    tca = T.TCA(pair, side, p, g, bounds=bounds)
+    tca = _bounded_tca(pair, side, g, p)
     pitch = 2 * np.pi / pair.pinion.z
     res = tca.run(1.2 * pitch, 14)
     phi = np.linspace(-pitch, pitch, 257)
@@ -206,10 +211,7 @@ def _check_design_targets(pair, side, d, dt, path_target):
     TE amplitude within 15 %; the path direction at the mean point (+-0.1 pitch chord) within
     3 deg; the contact ellipse at 6.32 um 25-30 % of the face width."""
     g, p = d["gear"], d["pinion"]
-    bounds = {"gear": S.flank_bounds(g, pair.gear),
-              "pinion": S.flank_bounds(p, pair.pinion, u1=S.PINION_TOP_FRACTION,
-                                       root_lift=pair.pinion.h_fm - pair.gear.h_am)}
-    tca = T.TCA(pair, side, p, g, bounds=bounds)
+    tca = _bounded_tca(pair, side, g, p)
     pitch = 2 * np.pi / pair.pinion.z
     res = tca.run(1.2 * pitch, 12)
     ok = np.isfinite(res.te)
