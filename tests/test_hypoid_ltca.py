@@ -417,3 +417,37 @@ def test_refined_contact_cells_lie_on_the_flank():
     np.testing.assert_allclose(fine.kappa1, exact.kappa1, rtol=0, atol=0.01 * np.abs(exact.kappa1).max())
     with pytest.raises(ValueError, match="factor must be >= 1"):
         surf.resample(0)
+
+
+def test_refined_contact_cells_on_the_fe_grid(spur, base):
+    """Contact cells finer than the compliance grid (``contact_refinement`` 2): the bulk compliance
+    is the grid's at the cells that coincide with grid nodes and interpolated between them, the
+    LTCA keeps torque balance and complementarity (checked by the run), the unloaded TE of the
+    unmodified involutes stays zero, and the stiffness falls by the cell-size effect."""
+    from hypoidlab.contact.separation import FlankSurface
+    from hypoidlab.stages.hypoid_ltca import meshing_dataset
+
+    pair, gp, gg, pin, gear, phi2_ref = spur
+    scale = 2e-11
+    cells = FlankSurface(gp).resample(2)
+    geo = PairGeometry(cells, gg, pin, gear)
+    contact = contact_compliance(cells, E, NU, E, NU, near=2, order=4)
+    model = HypoidLTCAModel(geo, _kernel(gp, scale), _kernel(gg, scale), contact, n_pairs=3,
+                            phi2_ref=phi2_ref)
+    nv_f, nv_c = cells.v.size, gp.v.size
+    on_node = (2 * np.arange(gp.u.size)[:, None] * nv_f + 2 * np.arange(nv_c)[None]).ravel()
+    idx, w = model._pin_idx[on_node], model._pin_w[on_node]
+    np.testing.assert_allclose((w * (idx == np.arange(on_node.size)[:, None])).sum(1), 1.0, atol=1e-12)
+    res = run_hypoid_ltca(model, LOADS, N_ROLL, phi_centre=base[1].roll.phi_centre)
+    coarse = base[1].roll
+    # unmodified involutes: zero unloaded TE; the finer cells find it at least as well
+    assert np.abs(res.roll.ute).max() <= min(1e-7, np.abs(coarse.ute).max())
+    # the cell-size effect (docs/ltca_hypoid.md): a loaded cell widens the discrete patch by up to a
+    # cell, so halving the cells lowers the stiffness, here by 6-8 % on a 13 x 5 grid
+    change = res.roll.tvms.mean(1) / coarse.tvms.mean(1) - 1
+    assert np.all((change < 0) & (change > -0.15)), change
+    surf, blank, _ = _fake_inputs(model)
+    ds = meshing_dataset(res, model, pair, blank, surf, {"side": "drive", "single_pair": False,
+                                                         "edge_share_threshold": 1e-3},
+                         {"pinion_fe_dof": 0, "gear_fe_dof": 0})
+    assert ds.sizes["pinion_u"] == cells.u.size and ds["pinion_u"].attrs["contact_refinement"] == 2
