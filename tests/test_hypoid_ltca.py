@@ -427,7 +427,7 @@ def test_refined_contact_cells_on_the_fe_grid(spur, base):
     from hypoidlab.contact.separation import FlankSurface
     from hypoidlab.stages.hypoid_ltca import meshing_dataset
 
-    pair, gp, gg, pin, gear, phi2_ref = spur
+    _, gp, gg, pin, gear, phi2_ref = spur
     scale = 2e-11
     cells = FlankSurface(gp).resample(2)
     geo = PairGeometry(cells, gg, pin, gear)
@@ -446,8 +446,8 @@ def test_refined_contact_cells_on_the_fe_grid(spur, base):
     # cell, so halving the cells lowers the stiffness, here by 6-8 % on a 13 x 5 grid
     change = res.roll.tvms.mean(1) / coarse.tvms.mean(1) - 1
     assert np.all((change < 0) & (change > -0.15)), change
-    surf, blank, _ = _fake_inputs(model)
-    ds = meshing_dataset(res, model, pair, blank, surf, {"side": "drive", "single_pair": False,
+    surf, blank, fake_pair = _fake_inputs(model)
+    ds = meshing_dataset(res, model, fake_pair, blank, surf, {"side": "drive", "single_pair": False,
                                                          "edge_share_threshold": 1e-3},
                          {"pinion_fe_dof": 0, "gear_fe_dof": 0})
     assert ds.sizes["pinion_u"] == cells.u.size and ds["pinion_u"].attrs["contact_refinement"] == 2
