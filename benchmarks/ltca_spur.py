@@ -98,7 +98,7 @@ def main():
     worst = 0.0
     for j in idx:
         m2._phi2_last = None
-        m2.geo._guess.clear()
+        m2.geo.forget_warm_start()
         pos = m2.position(float(res.roll[j]), centre)
         s = np.array([pos.gaps[a].s[k] for a, k in zip(pos.pair, pos.node)])
         h = np.array([pos.gaps[a].h[k] for a, k in zip(pos.pair, pos.node)])

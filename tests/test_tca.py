@@ -187,6 +187,63 @@ def test_truck_gap_field_te_is_the_design_parabola(truck_ltca):
     assert min(ute[0], ute[-1]) < ute.max() - 0.75 * target  # both ends of the cycle are transfer points
 
 
+def test_windowed_rigid_contact_equals_whole_flank_newton(truck_ltca):
+    """The rigid TCA steps on windows of nodes around each pair's remembered minimum; it must
+    land where the plain Newton over every node of every pair lands (same gear angle to the
+    1e-13 m step tolerance, same gaps), whether the windows are fresh (roll order), stale
+    (shuffled order) or absent (cold), and with fewer whole-flank evaluations."""
+    _, pair, _, model = truck_ltca
+    geo = model.geo
+    hmax = float(np.max(np.hypot(geo.gear.position[..., 0], geo.gear.position[..., 1])))
+    pitch = 2 * np.pi / pair.pinion.z
+    phis = np.linspace(-0.5 * pitch, 0.5 * pitch, 11)
+    calls = {"n": 0}
+    whole = geo.pair_gap
+
+    def counted(*a, **k):
+        calls["n"] += 1
+        return whole(*a, **k)
+
+    def plain(teeth, phi1, phi2):
+        gt = [geo.gear_tooth_for(k, phi1, phi2) for k in teeth]
+        for _ in range(50):
+            gaps = [counted(k, phi1, phi2, g) for k, g in zip(teeth, gt)]
+            step = min(geo._closure(g) for g in gaps)
+            phi2 -= step
+            if abs(step) * hmax < 1e-13:
+                return phi2, gaps
+        raise AssertionError("plain Newton did not converge")
+
+    ref = {}
+    for phi1 in phis:
+        ref[phi1] = plain(model.teeth_at(phi1, 0.0), phi1, model.ratio * phi1)
+    plain_calls = calls["n"]
+    geo.pair_gap = counted
+    try:
+        order = np.random.default_rng(3).permutation(phis)
+        for name, seq in (("cold", phis), ("roll order", phis), ("shuffled", order)):
+            calls["n"] = 0
+            for phi1 in seq:
+                if name == "cold":
+                    geo.forget_warm_start()
+                phi2, gaps = geo.rigid_gear_angle(model.teeth_at(phi1, 0.0), phi1, model.ratio * phi1)
+                r2, rg = ref[phi1]
+                assert abs(phi2 - r2) * hmax < 3e-13, (name, phi1)
+                for g, h in zip(gaps, rg):
+                    fin = np.isfinite(h.s)
+                    assert np.array_equal(np.isfinite(g.s), fin)
+                    # interior projections are unique; an edge node's projection onto the edge
+                    # curve can depend on the starting point far from contact (mm), not within reach
+                    cmp = fin & (~h.edge | (h.s <= model.cutoff))
+                    np.testing.assert_allclose(g.s[cmp], h.s[cmp], rtol=0, atol=1e-12)
+            if name == "roll order":
+                assert calls["n"] <= 1.2 * len(phis) * model.n_pairs  # about one confirmation each
+                assert calls["n"] < 0.5 * plain_calls
+    finally:
+        del geo.pair_gap
+        geo.forget_warm_start()
+
+
 def test_truck_light_load_contact_at_mean_point_without_edge_contact(truck_ltca):
     from hypoidlab.contact.hypoid_ltca import EDGES, run_hypoid_ltca
 

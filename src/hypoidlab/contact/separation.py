@@ -473,7 +473,8 @@ class PairGeometry:
         self._v_lo, self._v_hi = _tributary(pinion.v)
         mid = tuple(s // 2 for s in gear.shape)
         self._gear_mid_angle = float(np.arctan2(-gear.position[mid][0], gear.position[mid][1]))
-        self._guess: dict = {}
+        self._guess: dict = {}  # (pinion tooth, gear tooth) -> gear parameters of the last projection
+        self._argmin: dict = {}  # (pinion tooth, gear tooth) -> grid node of the last smallest closure
 
     @property
     def n_nodes(self) -> int:
@@ -488,28 +489,44 @@ class PairGeometry:
         pitch = 2.0 * np.pi / self.gear_place.z
         return int(np.round((ang - self._gear_mid_angle) / pitch))
 
+    def forget_warm_start(self) -> None:
+        """Drop the remembered projections and closure locations (the next evaluations start cold)."""
+        self._guess.clear()
+        self._argmin.clear()
+
     def pair_gap(self, pinion_tooth: int, phi1: float, phi2: float,
                  gear_tooth: int | None = None) -> PairGap:
         """Separations of every node of pinion tooth ``pinion_tooth`` from its mating gear flank."""
         if gear_tooth is None:
             gear_tooth = self.gear_tooth_for(pinion_tooth, phi1, phi2)
-        P = self.pin_place.to_fixed(self.P_body, phi1, pinion_tooth)
-        n = self.pin_place.to_fixed(self.n_body, phi1, pinion_tooth, vector=True)
+        return PairGap(pinion_tooth, gear_tooth, *self._node_gaps(pinion_tooth, gear_tooth, phi1, phi2))
+
+    def _node_gaps(self, pinion_tooth: int, gear_tooth: int, phi1: float, phi2: float, nodes=None):
+        """(s, point, normal, h, u_gear, v_gear, edge) of the pinion nodes ``nodes`` (all if None)."""
+        sel = slice(None) if nodes is None else np.asarray(nodes, int)
+        P = self.pin_place.to_fixed(self.P_body[sel], phi1, pinion_tooth)
+        n = self.pin_place.to_fixed(self.n_body[sel], phi1, pinion_tooth, vector=True)
         Pg = self.gear_place.to_body(P, phi2, gear_tooth)
         ng = self.gear_place.to_body(n, phi2, gear_tooth, vector=True)
         key = (pinion_tooth, gear_tooth)
         u0, v0 = self._guess.get(key, (None, None))
+        if u0 is not None:
+            u0, v0 = u0[sel], v0[sel]
         t, u, v, res = self.surface.intersect(Pg, ng, u0, v0)
-        self._guess[key] = (u, v)
-        eu = self.pin_place.to_fixed(self.e_u, phi1, pinion_tooth, vector=True)
-        ev = self.pin_place.to_fixed(self.e_v, phi1, pinion_tooth, vector=True)
+        if nodes is None:  # copies: the PairGap handed out keeps its own u, v
+            self._guess[key] = (u.copy(), v.copy())
+        elif key in self._guess:
+            self._guess[key][0][sel], self._guess[key][1][sel] = u, v
+        eu = self.pin_place.to_fixed(self.e_u[sel], phi1, pinion_tooth, vector=True)
+        ev = self.pin_place.to_fixed(self.e_v[sel], phi1, pinion_tooth, vector=True)
         res_f = self.gear_place.to_fixed(res, phi2, gear_tooth, vector=True)
         d_u = np.abs(np.einsum("ij,ij->i", res_f, eu))  # tangential offset to the gear flank edge
         d_v = np.abs(np.einsum("ij,ij->i", res_f, ev))
-        tol = 1e-9 * (self.half_du + self.half_dv)
+        half_du, half_dv = self.half_du[sel], self.half_dv[sel]
+        tol = 1e-9 * (half_du + half_dv)
         dres = np.linalg.norm(res, axis=-1)
         interior = dres <= tol
-        edge = (~interior & (d_u <= self.half_du + tol) & (d_v <= self.half_dv + tol)
+        edge = (~interior & (d_u <= half_du + tol) & (d_v <= half_dv + tol)
                 & self._on_real_edge(u, v))
         s = np.where(interior | edge, t, np.inf)
         # the contact point stands on the pinion normal line (for an edge contact the tangential
@@ -517,7 +534,7 @@ class PairGeometry:
         point = P + np.where(np.isfinite(s), t, 0.0)[:, None] * n
         a2, o2 = self.gear_place.axis, self.gear_place.centre
         h = np.einsum("ij,ij->i", np.cross(a2, point - o2), n)
-        return PairGap(pinion_tooth, gear_tooth, s, point, n, h, u, v, edge)
+        return s, point, n, h, u, v, edge
 
     def _on_real_edge(self, u, v) -> np.ndarray:
         """True where (u, v) lies on a real edge of the gear flank and on no truncated one."""
@@ -628,61 +645,110 @@ class PairGeometry:
         gap.v_gear[upd] = vg_f[fin]
 
     def _closure(self, gap: PairGap) -> float:
-        """Gear rotation (rad) that closes the smallest gap of one pair, continuous in (u, v).
+        """Gear rotation (rad) that closes the smallest gap of one pair, continuous in (u, v);
+        remembers where it lies (the centre of the next windowed search of this pair)."""
+        value, at = _closure_of(_closure_field(gap.s, gap.h).reshape(self.pinion.shape))
+        if at is not None:
+            self._argmin[(gap.pinion_tooth, gap.gear_tooth)] = at
+        return value
 
-        The node minimum of s/h is refined by a parabola through it and its neighbours along
-        each grid direction (exact for the locally quadratic gap of two touching convex flanks),
-        so the rigid position does not depend on where the contact line falls between nodes."""
-        ok = np.isfinite(gap.s) & (gap.h > 0)
-        if not ok.any():
-            return np.inf
-        q = np.where(ok, gap.s / np.where(ok, gap.h, 1.0), np.inf).reshape(self.pinion.shape)
-        iu, iv = np.unravel_index(int(np.argmin(q)), q.shape)
-        q0 = q[iu, iv]
-        drop = 0.0
-        for axis, i, nmax in ((0, iu, q.shape[0]), (1, iv, q.shape[1])):
-            if 0 < i < nmax - 1:
-                lo = q[iu - 1, iv] if axis == 0 else q[iu, iv - 1]
-                hi = q[iu + 1, iv] if axis == 0 else q[iu, iv + 1]
-                curv = lo + hi - 2.0 * q0
-                if np.isfinite(lo) and np.isfinite(hi) and curv > 0:
-                    drop += min((hi - lo) ** 2 / (8.0 * curv), q0 - min(lo, hi) + 0.5 * curv)
-        return float(q0 - drop)
+    def _window_closure(self, pinion_tooth: int, gear_tooth: int, phi1: float, phi2: float,
+                        half: int = 4, tries: int = 4) -> float | None:
+        """Closure of one pair from the (2 half + 1)² nodes around where its smallest closure lay
+        last time, recentred while the minimum sits on the window's inner border; None when the
+        pair has no remembered location or the window does not settle (evaluate it fully)."""
+        key = (pinion_tooth, gear_tooth)
+        at = self._argmin.get(key)
+        nu, nv = self.pinion.shape
+        for _ in range(tries):
+            if at is None:
+                return None
+            u0, u1 = max(at[0] - half, 0), min(at[0] + half + 1, nu)
+            v0, v1 = max(at[1] - half, 0), min(at[1] + half + 1, nv)
+            nodes = (np.arange(u0, u1)[:, None] * nv + np.arange(v0, v1)[None, :]).ravel()
+            s, _, _, h, _, _, _ = self._node_gaps(pinion_tooth, gear_tooth, phi1, phi2, nodes)
+            value, w = _closure_of(_closure_field(s, h).reshape(u1 - u0, v1 - v0))
+            if w is None:
+                return None
+            at = (u0 + w[0], v0 + w[1])
+            self._argmin[key] = at
+            inner = ((w[0] > 0 or u0 == 0) and (w[0] < u1 - u0 - 1 or u1 == nu)
+                     and (w[1] > 0 or v0 == 0) and (w[1] < v1 - v0 - 1 or v1 == nv))
+            if inner:
+                return value
+        return None
 
     def rigid_gear_angle(self, pinion_teeth, phi1: float, phi2_guess: float, tol: float = 1e-13,
                          max_iter: int = 50) -> tuple[float, list[PairGap]]:
         """Gear angle at which the smallest gap over ``pinion_teeth`` is zero (rigid TCA).
 
         Newton on the active minimum, φ2 ← φ2 − min_k(s_k/h_k); returns φ2 and the gaps there.
-        Between full evaluations only the pair holding the minimum is re-evaluated; the closures
-        of the others are carried linearly (a gear rotation δ lowers every closure by δ), and the
-        iteration stops only on a full evaluation of all pairs, so the result is that of the
-        plain Newton loop over all pairs. Raises ``RuntimeError`` when no node of any pair can
-        touch."""
+        The steps use each pair's closure from a window of nodes around where its minimum lay
+        last time (:meth:`_window_closure`; the whole flank where that is unknown or unsettled);
+        between evaluations the closures of the other pairs are carried linearly (a gear rotation δ
+        lowers every closure by δ). The iteration stops only on an evaluation of every node of
+        every pair, so the result is that of the plain Newton loop over all nodes. Raises
+        ``RuntimeError`` when no node of any pair can touch."""
         teeth = list(pinion_teeth)
         phi2 = float(phi2_guess)
-        gear_teeth = {k: self.gear_tooth_for(k, phi1, phi2) for k in teeth}
-        gaps = [self.pair_gap(k, phi1, phi2, gear_teeth[k]) for k in teeth]
-        clos = np.array([self._closure(g) for g in gaps])
-        full = True
+        gear_teeth = [self.gear_tooth_for(k, phi1, phi2) for k in teeth]
+        # |h| ≤ the distance from the gear axis (body z): the step tolerance scale
+        hmax = float(np.max(np.hypot(self.gear.position[..., 0], self.gear.position[..., 1])))
+
+        def closure(a: int) -> float:
+            value = self._window_closure(teeth[a], gear_teeth[a], phi1, phi2)
+            if value is None:
+                value = self._closure(self.pair_gap(teeth[a], phi1, phi2, gear_teeth[a]))
+            return value
+
+        clos = np.array([closure(a) for a in range(len(teeth))])
+        gaps = None
         for _ in range(max_iter):
             step = float(np.min(clos))
             if not np.isfinite(step):
+                if gaps is None:  # windows only: confirm on every node before giving up
+                    gaps = [self.pair_gap(k, phi1, phi2, g) for k, g in zip(teeth, gear_teeth)]
+                    clos = np.array([self._closure(g) for g in gaps])
+                    continue
                 raise RuntimeError(f"rigid contact at pinion angle {phi1:.6g} rad: no node of pinion "
                                    f"teeth {teeth} can touch the gear flank")
-            hmax = max(float(np.max(np.abs(g.h))) for g in gaps)
             small = abs(step) * hmax < tol
             phi2 -= step
-            if small and full:
+            if small and gaps is not None:
                 return phi2, gaps
             clos -= step
-            if small:  # converged on the active pair: confirm with all pairs at this angle
-                gaps = [self.pair_gap(k, phi1, phi2, gear_teeth[k]) for k in teeth]
+            if small:  # converged on the windows: confirm on every node of every pair
+                gaps = [self.pair_gap(k, phi1, phi2, g) for k, g in zip(teeth, gear_teeth)]
                 clos = np.array([self._closure(g) for g in gaps])
-                full = True
                 continue
+            gaps = None
             a = int(np.argmin(clos))
-            gaps[a] = self.pair_gap(teeth[a], phi1, phi2, gear_teeth[teeth[a]])
-            clos[a] = self._closure(gaps[a])
-            full = len(teeth) == 1
+            clos[a] = closure(a)
         raise RuntimeError(f"rigid contact at pinion angle {phi1:.6g} rad did not converge")
+
+
+def _closure_field(s: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """s/h where a node can touch (finite gap, h > 0), +inf elsewhere."""
+    ok = np.isfinite(s) & (h > 0)
+    return np.where(ok, s / np.where(ok, h, 1.0), np.inf)
+
+
+def _closure_of(q: np.ndarray):
+    """(closure, node) of a 2-D field q = s/h: its node minimum lowered to the vertex of
+    the parabola through it and its neighbours along each grid direction (exact for the locally
+    quadratic gap of two touching convex flanks), so the rigid position does not depend on where
+    the contact line falls between nodes. (inf, None) when no node can touch."""
+    k = int(np.argmin(q))
+    iu, iv = np.unravel_index(k, q.shape)
+    q0 = q[iu, iv]
+    if not np.isfinite(q0):
+        return np.inf, None
+    drop = 0.0
+    for axis, i, nmax in ((0, iu, q.shape[0]), (1, iv, q.shape[1])):
+        if 0 < i < nmax - 1:
+            lo = q[iu - 1, iv] if axis == 0 else q[iu, iv - 1]
+            hi = q[iu + 1, iv] if axis == 0 else q[iu, iv + 1]
+            curv = lo + hi - 2.0 * q0
+            if np.isfinite(lo) and np.isfinite(hi) and curv > 0:
+                drop += min((hi - lo) ** 2 / (8.0 * curv), q0 - min(lo, hi) + 0.5 * curv)
+    return float(q0 - drop), (int(iu), int(iv))
