@@ -17,9 +17,15 @@ $(STAMP): pyproject.toml requirements.lock
 	$(BIN)/python -m pip install --quiet -c requirements.lock -e ".[test]"
 	touch $(STAMP)
 
+# the report is rebuilt only when a result, a caption, a rule or the config is newer than it
+REPORT := results/report.html
 study: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES)
-	$(BIN)/snakemake --cores $(CORES) --report results/report.html
+	@if [ ! -f $(REPORT) ] || [ -n "$$(find results workflow config Snakefile -type f -newer $(REPORT) \
+	      ! -path $(REPORT) -print -quit)" ]; then \
+	  echo "$(BIN)/snakemake --cores $(CORES) --report $(REPORT)"; \
+	  $(BIN)/snakemake --cores $(CORES) --report $(REPORT); \
+	else echo "$(REPORT) is up to date"; fi
 
 quick: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/quick.yaml
