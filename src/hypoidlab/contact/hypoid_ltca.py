@@ -60,7 +60,7 @@ import numpy as np
 
 from .boussinesq import flank_coordinates, rectangle_integral
 from .ltca import LTCAModel, MemberCompliance, RollResult, _interp2, bilinear_weights, roll_loop
-from .separation import MemberPlacement, PairGeometry
+from .separation import MemberPlacement, PairGeometry, closure_field
 from .solver import SolverError
 
 #: edges of the contact problem, in the order of the ``edge`` dimension of the artefact
@@ -366,9 +366,9 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
             S, _, _ = surf.evaluate(g.u_gear, g.v_gear)
             gear_pt[j, a] = S.reshape(*shp, 3)
             gap_arr[j, a] = g.s.reshape(shp)
-            touch = np.isfinite(g.s) & (g.h > 0)
-            if np.any(touch):  # the gear rotation that closes this pair alone: its own unloaded TE
-                offset[j, a] = float(np.min(g.s[touch] / g.h[touch]))
+            q = closure_field(g.s, g.h)
+            if np.isfinite(q).any():  # the gear rotation that closes this pair alone: its own unloaded TE
+                offset[j, a] = float(q.min())
         for il, T in enumerate(torques):
             t0 = (time.perf_counter(), time.process_time())
             res = model.results[(j, float(T))]

@@ -52,7 +52,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .boussinesq import compliance_factor, flank_coordinates, patch_mean_integral, rectangle_integral
-from .separation import MemberPlacement, PairGap, PairGeometry
+from .separation import MemberPlacement, PairGap, PairGeometry, closure_field
 from .solver import LoadSolution, SolverError, solve_load_distribution
 
 #: a pair counts as loaded when it carries more than this share of the total normal force
@@ -308,8 +308,7 @@ class LTCAModel:
         for g in gaps:
             cand = np.flatnonzero(np.isfinite(g.s) & (g.s <= self.cutoff + self._cell_margin))
             geo.refine_cells(g, cand, phi1, phi2, self.subsamples)
-        ratios = [np.where(np.isfinite(g.s) & (g.h > 0), g.s / np.where(g.h > 0, g.h, 1.0), np.inf)
-                  for g in gaps]
+        ratios = [closure_field(g.s, g.h) for g in gaps]
         delta = min(float(np.min(r)) for r in ratios)
         if not np.isfinite(delta):
             raise SolverError(f"LTCA at pinion angle {phi1:.6g} rad: no pinion node can touch the gear")

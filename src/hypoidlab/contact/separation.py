@@ -647,7 +647,7 @@ class PairGeometry:
     def _closure(self, gap: PairGap) -> float:
         """Gear rotation (rad) that closes the smallest gap of one pair, continuous in (u, v);
         remembers where it lies (the centre of the next windowed search of this pair)."""
-        value, at = _closure_of(_closure_field(gap.s, gap.h).reshape(self.pinion.shape))
+        value, at = _closure_of(closure_field(gap.s, gap.h).reshape(self.pinion.shape))
         if at is not None:
             self._argmin[(gap.pinion_tooth, gap.gear_tooth)] = at
         return value
@@ -667,7 +667,7 @@ class PairGeometry:
             v0, v1 = max(at[1] - half, 0), min(at[1] + half + 1, nv)
             nodes = (np.arange(u0, u1)[:, None] * nv + np.arange(v0, v1)[None, :]).ravel()
             s, _, _, h, _, _, _ = self._node_gaps(pinion_tooth, gear_tooth, phi1, phi2, nodes)
-            value, w = _closure_of(_closure_field(s, h).reshape(u1 - u0, v1 - v0))
+            value, w = _closure_of(closure_field(s, h).reshape(u1 - u0, v1 - v0))
             if w is None:
                 return None
             at = (u0 + w[0], v0 + w[1])
@@ -727,8 +727,9 @@ class PairGeometry:
         raise RuntimeError(f"rigid contact at pinion angle {phi1:.6g} rad did not converge")
 
 
-def _closure_field(s: np.ndarray, h: np.ndarray) -> np.ndarray:
-    """s/h where a node can touch (finite gap, h > 0), +inf elsewhere."""
+def closure_field(s: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """q = s/h (rad): the gear rotation that closes each node's gap alone, where the node can
+    touch (finite gap, h > 0); +inf elsewhere."""
     ok = np.isfinite(s) & (h > 0)
     return np.where(ok, s / np.where(ok, h, 1.0), np.inf)
 

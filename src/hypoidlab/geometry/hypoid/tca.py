@@ -34,7 +34,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ...contact.separation import MemberPlacement
+from ...contact.separation import MemberPlacement, closure_field
 from ...contact.separation import PairGeometry as GapPair
 from .generation import GenerationError, Generator, _rot, newton
 from .machine import PairGeometry, body_pose, flank_fractions, running_senses
@@ -373,8 +373,7 @@ def gap_field_contact(pin_grid, gear_grid, pin_place: MemberPlacement, gear_plac
     gp = GapPair(pin_grid, gear_grid, pin_place, gear_place)
     phi2, gaps = gp.rigid_gear_angle([0], phi1, phi2_guess)
     g = gaps[0]
-    ok = np.isfinite(g.s) & (g.h > 0)
-    q = np.where(ok, g.s / np.where(ok, g.h, 1.0), np.inf).reshape(pin_grid.shape)
+    q = closure_field(g.s, g.h).reshape(pin_grid.shape)
     iu, iv = np.unravel_index(int(np.argmin(q)), q.shape)
     u, v = pin_grid.u, pin_grid.v
     sp_p = [RectBivariateSpline(u, v, pin_grid.position[..., c]) for c in range(3)]
