@@ -451,3 +451,28 @@ def test_refined_contact_cells_on_the_fe_grid(spur, base):
                                                          "edge_share_threshold": 1e-3},
                          {"pinion_fe_dof": 0, "gear_fe_dof": 0})
     assert ds.sizes["pinion_u"] == cells.u.size and ds["pinion_u"].attrs["contact_refinement"] == 2
+
+
+def test_extended_compliance_equals_joined_assembly(spur):
+    """Cells that join the QP mid-solve border the cached matrix (LTCAModel.extend); the result
+    must be the symmetrised assembly of the joined set, also when the neighbour-tooth blocks are
+    not transposes of each other (C[+1] ≠ C[−1]ᵀ, as on a sector)."""
+    model = _model(spur)
+    rng = np.random.default_rng(7)
+    for m in (model.cp, model.cg):  # perturb the offset −1 block only
+        m.matrix[0] *= 1.0 + 0.05 * rng.random(m.matrix[0].shape)
+    pos = model.position(0.3 * model.pitch, 0.0)
+    pa, na = pos.pair, pos.node
+    assert np.unique(pa).size >= 2
+    old = rng.random(pa.size) < 0.6
+    C_old = model.assemble(pos, pa[old], na[old], pa[old], na[old])
+    C_ext = model.extend(pos, C_old, pa[old], na[old], pa[~old], na[~old])
+    pj, nj = np.concatenate([pa[old], pa[~old]]), np.concatenate([na[old], na[~old]])
+    C_full = model.assemble(pos, pj, nj, pj, nj)
+    assert np.abs(C_full - C_full.T).max() == 0.0
+    np.testing.assert_allclose(C_ext, C_full, rtol=1e-13, atol=1e-13 * np.abs(C_full).max())
+    # the skew is real: the raw cross block differs from the transposed one
+    raw = model.assemble(pos, pa[old], na[old], pa[~old], na[~old])
+    raw_t = model.assemble(pos, pa[~old], na[~old], pa[old], na[old]).T
+    cross = pa[old][:, None] != pa[~old][None, :]  # entries between different tooth pairs
+    assert np.abs(raw - raw_t)[cross].max() > 1e-3 * np.abs(raw)[cross].max()

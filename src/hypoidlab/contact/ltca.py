@@ -357,6 +357,13 @@ class LTCAModel:
             out = 0.5 * (out + out.T)
         return out
 
+    def extend(self, pos: Position, C: np.ndarray, pa, na, pb, nb) -> np.ndarray:
+        """Compliance of the cells a + b, given C of the cells a (as :meth:`assemble` of a):
+        C bordered by the new rows and columns, ½(C_ab + C_baᵀ) and C_bb, which is the symmetrised
+        assembly of the joined set at the cost of the new cells only."""
+        Cab = 0.5 * (self.assemble(pos, pa, na, pb, nb) + self.assemble(pos, pb, nb, pa, na).T)
+        return np.block([[C, Cab], [Cab.T, self.assemble(pos, pb, nb, pb, nb)]])
+
     # -- loaded solution ----------------------------------------------------------------------
     def solve(self, pos: Position, torque: float, warm=None, pairs: Sequence[int] | None = None,
               label: str = "") -> PositionResult:
@@ -378,8 +385,8 @@ class LTCAModel:
             add_p, add_n = self._penetrating(pos, pa, na, sol, pairs)
             if add_p.size == 0:
                 break
+            C = self.extend(pos, C, pa, na, add_p, add_n)
             pa, na = np.concatenate([pa, add_p]), np.concatenate([na, add_n])
-            C = self.assemble(pos, pa, na, pa, na)
             if pairs is None:  # extend the cache so later loads start from the larger set
                 pos.pair, pos.node, pos.C = pa, na, C
         else:
