@@ -194,7 +194,7 @@ def test_windowed_rigid_contact_equals_whole_flank_newton(truck_ltca):
     (shuffled order) or absent (cold), and with fewer whole-flank evaluations."""
     _, pair, _, model = truck_ltca
     geo = model.geo
-    hmax = float(np.max(np.hypot(geo.gear.position[..., 0], geo.gear.position[..., 1])))
+    hmax = geo._h_bound  # the step tolerance scale of rigid_gear_angle
     pitch = 2 * np.pi / pair.pinion.z
     phis = np.linspace(-0.5 * pitch, 0.5 * pitch, 11)
     calls = {"n": 0}

@@ -475,6 +475,8 @@ class PairGeometry:
         self._gear_mid_angle = float(np.arctan2(-gear.position[mid][0], gear.position[mid][1]))
         self._guess: dict = {}  # (pinion tooth, gear tooth) -> gear parameters of the last projection
         self._argmin: dict = {}  # (pinion tooth, gear tooth) -> grid node of the last smallest closure
+        # |h| ≤ the distance from the gear axis (body z): the step tolerance scale of the rigid TCA
+        self._h_bound = float(np.max(np.hypot(gear.position[..., 0], gear.position[..., 1])))
 
     @property
     def n_nodes(self) -> int:
@@ -692,8 +694,6 @@ class PairGeometry:
         teeth = list(pinion_teeth)
         phi2 = float(phi2_guess)
         gear_teeth = [self.gear_tooth_for(k, phi1, phi2) for k in teeth]
-        # |h| ≤ the distance from the gear axis (body z): the step tolerance scale
-        hmax = float(np.max(np.hypot(self.gear.position[..., 0], self.gear.position[..., 1])))
 
         def closure(a: int) -> float:
             value = self._window_closure(teeth[a], gear_teeth[a], phi1, phi2)
@@ -712,7 +712,7 @@ class PairGeometry:
                     continue
                 raise RuntimeError(f"rigid contact at pinion angle {phi1:.6g} rad: no node of pinion "
                                    f"teeth {teeth} can touch the gear flank")
-            small = abs(step) * hmax < tol
+            small = abs(step) * self._h_bound < tol
             phi2 -= step
             if small and gaps is not None:
                 return phi2, gaps
