@@ -248,3 +248,23 @@ def test_bilinear_interpolation_of_compliance_is_exact_at_nodes():
     # midway between two nodes along u: the mean of the two rows/columns
     i2, w2 = bilinear_weights(u, v, np.array([0.125]), np.array([v[1]]))
     np.testing.assert_allclose(_interp2(C, i2, w2, idx, w)[0], 0.5 * (C[1] + C[5]), rtol=1e-12)
+
+
+def test_tangent_stiffness_is_the_local_derivative(pair):
+    """tvms_tangent = (dT/dθ)/λ_g² at each load: equal to a centred difference of the LTCA at
+    T(1 ± 1e-4), at loads a decade apart (where a difference across the loads would not be)."""
+    grids = grids_of(pair, 17, 4)
+    contact = contact_compliance(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E,
+                                 pair.gear.nu, near=1, order=3)
+    model = spur_model(pair, grids, beam_compliance(grids["pinion"], pair.pinion.rf),
+                       beam_compliance(grids["gear"], pair.gear.rf), contact)
+    torques = 200e3 * pair.gear.b * pair.gear.r * np.array([0.02, 0.2, 2.0])
+    res = roll_loop(model, torques, 5, single_pair=False)
+    eps = 1e-4
+    for il, T in enumerate(torques):
+        r2 = roll_loop(model, [T * (1 - eps), T * (1 + eps)], 5, single_pair=False,
+                       phi_centre=res.phi_centre)
+        fd = 2 * eps * T / (r2.theta[1] - r2.theta[0]) / res.lambda_gear[il] ** 2
+        np.testing.assert_allclose(res.tvms_tangent[il], fd, rtol=1e-6)
+    # the stiffening contact makes the tangent exceed the secant
+    assert np.all(res.tvms_tangent > res.tvms)

@@ -30,8 +30,8 @@ At each roll position φ1 (pinion angle, rad):
    loa = F/|F|; EMP r_m = the point of the resultant's central axis nearest to the load centroid
    c = Σ p_k r_k / Σ p_k, the central axis being r0 + t F̂ with r0 = F × M_O / |F|² and
    M_O = Σ r_k × p_k n_k (Poinsot's central axis of a force system); λ_i = loa·(a_i × (r_m − o_i));
-   lte = ute − θ; CED = λ_g θ; TVMS = emf/CED (secant); tangent stiffness across the loads
-   (d emf/d CED by second-order finite differences); single-pair stiffness by solving with
+   lte = ute − θ; CED = λ_g θ; TVMS = emf/CED (secant); tangent stiffness d emf/d CED =
+   (dT/dθ)/λ_g² at the loaded cell set; single-pair stiffness by solving with
    only that pair's cells at the same torque.
 
 Why CED = λ_g θ (docs/ltca.md): with the pinion held at φ1 the loaded gear lags the unloaded
@@ -475,15 +475,14 @@ class RollResult:
     def tvms(self):
         return self.emf / self.ced
 
-    def tvms_tangent(self) -> np.ndarray:
-        """d emf / d ced across the loads (second-order differences; two loads: one-sided);
-        a single load: the active-set tangent (dT/dθ)/λ_g²."""
-        if self.torque.size >= 2:
-            out = np.empty_like(self.emf)
-            for j in range(self.emf.shape[1]):
-                out[:, j] = np.gradient(self.emf[:, j], self.ced[:, j],
-                                        edge_order=2 if self.torque.size >= 3 else 1)
-            return out
+    @property
+    def tvms_tangent(self):
+        """Tangent mesh stiffness d emf / d ced at each load and position: with emf = T/λ_g and
+        ced = λ_g θ, k_t = (dT/dθ)/λ_g², dT/dθ = h_Fᵀ C_FF⁻¹ h_F the exact derivative of the QP at its
+        loaded cell set (the load-approach curve of the cell model is piecewise linear between the
+        loads where cells join). λ_g is taken constant: it moves by |d ln λ_g / d ln T| ≤ 1e-3 in the
+        hypoid study. Differences across the study's loads (30, 100, 250 … N m) missed it by −26 …
+        +34 % at 30 N m, where the curve bends most."""
         return self.angular_stiffness / self.lambda_gear**2
 
     def contact_ratio(self, threshold: float = LOADED_SHARE) -> np.ndarray:

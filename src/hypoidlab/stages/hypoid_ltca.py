@@ -138,7 +138,7 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
     data = {
         "emf": rr.emf, "emf_vector": rr.emf_vector, "emp": rr.emp, "loa": rr.loa,
         "lambda_pinion": rr.lambda_pinion, "lambda_gear": rr.lambda_gear, "ute": rr.ute, "lte": rr.lte,
-        "ced": rr.ced, "tvms": rr.tvms, "tvms_tangent": rr.tvms_tangent(), "pair_force": rr.pair_force,
+        "ced": rr.ced, "tvms": rr.tvms, "tvms_tangent": rr.tvms_tangent, "pair_force": rr.pair_force,
         "contact_ratio": rr.contact_ratio(), "load_sharing": share,
     }
     if params["single_pair"]:
@@ -183,9 +183,6 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
                                  "(ced_node_peak - ced)/ced"),
         "separation_share": (("load", "roll"), res.separation_share, "1",
                              "share of the rigid approach closing unloaded separations, sum p s/(T theta)"),
-        "tvms_tangent_active_set": (("load", "roll"), rr.angular_stiffness / rr.lambda_gear**2, "N m-1",
-                                    "tangent mesh stiffness at the final loaded cell set, "
-                                    "(dT/dtheta)/lambda_gear^2"),
         "edge_force": (("load", "roll", "edge"), res.edge_force, "N", "normal force on cells at each "
                        "flank edge (edge contact)"),
         "edge_share": (("load", "edge"), edge_share, "1",

@@ -76,14 +76,13 @@ def meshing_dataset(res, pair, geometry_ds, params, n_roll):
     from ..meshing import build_meshing, mesh_period
 
     sl = slice(0, n_roll)
-    tvms_t = res.tvms_tangent()
     total = res.pair_force.sum(-1, keepdims=True)
     share = np.divide(res.pair_force, total, out=np.zeros_like(res.pair_force), where=total > 0)
     data = {
         "emf": res.emf[:, sl], "emf_vector": res.emf_vector[:, sl], "emp": res.emp[:, sl],
         "loa": res.loa[:, sl], "lambda_pinion": res.lambda_pinion[:, sl],
         "lambda_gear": res.lambda_gear[:, sl], "ute": res.ute[sl], "lte": res.lte[:, sl],
-        "ced": res.ced[:, sl], "tvms": res.tvms[:, sl], "tvms_tangent": tvms_t[:, sl],
+        "ced": res.ced[:, sl], "tvms": res.tvms[:, sl], "tvms_tangent": res.tvms_tangent[:, sl],
         "pair_force": res.pair_force[:, sl], "contact_ratio": res.contact_ratio(),
         "pair_stiffness": res.pair_stiffness[:, sl], "load_sharing": share[:, sl],
     }
@@ -93,9 +92,6 @@ def meshing_dataset(res, pair, geometry_ds, params, n_roll):
         "line_load": (("load",), np.asarray(params["loads_sorted"], float) * 1e3, "N m-1",
                       "nominal line load F_t/b at the gear reference circle"),
         "theta": (("load", "roll"), res.theta[:, sl], "rad", "rigid approach of the LTCA as a gear angle"),
-        "tvms_tangent_active_set": (("load", "roll"), (res.angular_stiffness / res.lambda_gear**2)[:, sl],
-                                    "N m-1", "tangent mesh stiffness at the final loaded cell set, "
-                                    "(dT/dtheta)/lambda_gear^2"),
         "pinion_teeth": (("roll", "pair"), res.pinion_teeth[sl], "1", "pinion tooth index of each pair"),
         "force_map": (("load", "roll", "pair", "pinion_u", "pinion_v"), res.force_map[:, sl], "N",
                       "normal force of each pinion flank node (LTCA cell)"),
