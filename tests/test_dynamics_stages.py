@@ -172,3 +172,23 @@ def test_selected_order_reuses_an_integer_order_run(artefacts):
     assert main(["dynamics-gather", "--params", params, "--chunks", *chunks, "--order", "4",
                  "--out", str(d / "bad.nc")]) == 2
     assert not (d / "bad.nc").exists()
+
+
+def test_poincare_phase_of_the_config_reaches_the_model(artefacts):
+    """``dynamics.phase`` (ψ0 of the Poincaré times) is applied: it is recorded and moves the samples."""
+    from hypoidlab.dynamics.model import P_PHASE
+    from hypoidlab.stages.dynamics_sweep import load_model
+    _, m, f, p = artefacts
+    params = validate(json.loads(p), "dynamics")
+    samples = []
+    for phase in (0.0, 0.7):
+        _, dm, _ = load_model({**params, "phase": phase}, m, f, 300.0, "2")
+        assert dm.p[P_PHASE] == phase
+        out = str(artefacts[0] / f"phase_{phase}.nc")
+        pj = json.dumps({**json.loads(p), "phase": phase})
+        assert main(["dynamics-sweep", "--params", pj, "--meshing", m, "--fourier", f, "--load", "300",
+                     "--order", "2", "--sweep", "omega", "--chunk", "0", "--out", out]) == 0
+        ds = read_artefact(out, kind="dynamics-sweep-chunk")
+        assert ds.attrs["poincare_phase"] == phase
+        samples.append(ds["x_n"].values)
+    assert np.abs(samples[1] - samples[0]).max() > 1e-3 * np.abs(samples[0]).max()

@@ -428,7 +428,7 @@ def model_attrs(m: GearPairModel, dm: Dimensionless) -> dict:
         "length_scale": dm.length_scale, "f0_dimensionless": float(dm.p[P_F0]),
         "k_cos_relative": np.asarray(m.k_cos, float), "k_sin_relative": np.asarray(m.k_sin, float),
         "e_cos": np.asarray(m.e_cos, float), "e_sin": np.asarray(m.e_sin, float),
-        "reference_omega_h": m.mesh_omega / m.natural_frequency,
+        "reference_omega_h": m.mesh_omega / m.natural_frequency, "poincare_phase": float(dm.p[P_PHASE]),
     }
 
 

@@ -96,7 +96,7 @@ def load_model(params: dict, meshing_path: str, fourier_path: str, load: float, 
     mesh = validate_meshing(read_artefact(meshing_path, kind=KIND), source=str(meshing_path))
     four = read_artefact(fourier_path, kind="fourier")
     model = build_model(mesh, four, load, order, params)
-    dm = nondimensionalise(model, params["length_scale"])
+    dm = nondimensionalise(model, params["length_scale"]).with_values(phase=params["phase"])
     fi = int(np.flatnonzero(np.isclose(four["load"].values, load, rtol=1e-9, atol=1e-9))[0])
     orders = (resolve_order(four, "tvms", fi, order), resolve_order(four, "lte", fi, order))
     return model, dm, orders
