@@ -131,9 +131,27 @@ def test_chaotic_classification():
 
 
 def test_lle_is_primary():
-    # a clearly negative LLE overrides the 0-1 test; a clearly positive one the line spectrum
-    assert A.classify(henon(), lle=-0.2) == "quasi-periodic"
+    # a clearly negative LLE overrides the 0-1 test (every direction contracts: a periodic orbit
+    # whose period the record does not resolve); a clearly positive one the line spectrum
+    assert A.classify(henon(), lle=-0.2) == "periodic"
     assert A.classify(rotation(), lle=0.3) == "chaotic"
+
+
+def test_spectral_tests_need_a_long_record():
+    # 200 samples of white noise: 20 lines of 7 bins would hold every one of the 101 bins
+    noise = np.random.default_rng(3).normal(size=(200, 2))
+    assert A.line_test_samples() == 1398
+    with pytest.raises(ValueError, match=">= 1398 samples"):
+        A.quasi_periodic_check(noise)
+    # the zero LLE decides; the 0-1 test is not consulted
+    label, det = A.classify(noise, lle=0.0, return_details=True)
+    assert label == "quasi-periodic" and det["K"] is None and det["line_spectrum"] is None
+    # without an LLE the 0-1 test decides alone
+    label, det = A.classify(noise, None, return_details=True)
+    assert label == "chaotic" and det["K"] > 0.9 and det["line_spectrum"] is None
+    # on a long record the line test separates noise from a torus
+    long_noise = np.random.default_rng(3).normal(size=2000)
+    assert A.line_concentration(long_noise) < 0.5 < 0.95 < A.line_concentration(rotation()[:, 0])
 
 
 def test_unbounded():
@@ -190,8 +208,9 @@ def test_slowly_converging_periodic_orbit():
     assert A.poincare_period(x) is None
     label, det = A.classify(x, lle=-0.01, return_details=True)
     assert label == "period-2" and det["relaxed"]
-    # the same decay toward a quasi-periodic curve stays quasi-periodic
-    assert A.classify(rotation(), lle=-0.01) == "quasi-periodic"
+    # not repeating within relaxed_tol either, but contracting: periodic, period unresolved
+    assert A.classify(rotation(), lle=-0.01) == "periodic"
+    assert A.classify(rotation(), lle=0.0) == "quasi-periodic"
 
 
 def test_classify_needs_lle_or_enough_samples():

@@ -122,6 +122,11 @@ def test_regime_map_and_response(artefacts):
     k = int(np.argmax(r["spectrum"].values[1, 1:])) + 1
     assert r["mesh_order"].values[k] == pytest.approx(round(r["mesh_order"].values[k]))
     assert np.all(np.isfinite(r["history"].values))
+    # mesh_cycles counts from the start of the history window: the last 4 of 30 + 20 periods
+    for i, w in enumerate(r["omega_h"].values):
+        start = 30 + 20 - 4
+        np.testing.assert_allclose(r["tau"].values[i], (start + r["mesh_cycles"].values) * 2 * np.pi / w,
+                                   rtol=1e-12)
 
 
 def test_missing_load_and_bad_order_are_clear_errors(artefacts, capsys):

@@ -12,8 +12,9 @@ state per excitation period T = 2π/Ω_h after the transient — and to time his
   discrete lines (a closed invariant curve of the Poincaré map, rotation number irrational):
   the fraction of the variance carried by the strongest lines is close to one, where a chaotic
   sequence has a broadband spectrum.
-* :func:`classify` — "period-n", "quasi-periodic", "chaotic" or "unbounded" with the largest
-  Lyapunov exponent (LLE) as the primary chaos indicator and the 0-1 test as the secondary one.
+* :func:`classify` — "period-n", "periodic" (period > 32 or not converged), "quasi-periodic",
+  "chaotic" or "unbounded" with the largest Lyapunov exponent (LLE) as the primary chaos
+  indicator and the 0-1 test as the secondary one.
 * :func:`impact_regime` — "no impact", "single-sided", "double-sided" from the range of the
   relative mesh displacement δ against the half backlash b (Kahraman & Singh, J. Sound Vib.
   142 (1990) 49-75, classification of backlash non-linearity responses).
@@ -26,7 +27,9 @@ import numpy as np
 from scipy.signal import get_window
 
 MAX_PERIOD = 32
-LABELS = ("period-n", "quasi-periodic", "chaotic", "unbounded")
+LABELS = ("period-n", "periodic", "quasi-periodic", "chaotic", "unbounded")
+#: the strongest lines of :func:`line_concentration` may cover at most this share of the bins
+LINE_BIN_SHARE = 0.2
 IMPACT_REGIMES = ("no impact", "single-sided", "double-sided", "no contact")
 
 
@@ -117,14 +120,25 @@ def zero_one_test(series, n_c: int = 100, c_range=(np.pi / 5, 4 * np.pi / 5), n_
     return (k, k_c, c) if return_components else k
 
 
+def line_test_samples(n_lines: int = 20, half_width: int = 3) -> int:
+    """Fewest samples for which ``n_lines`` lines of 2·``half_width`` + 1 bins cover at most
+    ``LINE_BIN_SHARE`` of the N/2 + 1 bins of the periodogram (1 398 for the defaults); with fewer,
+    the lines would hold most of any spectrum, broadband noise included."""
+    bins = n_lines * (2 * half_width + 1) / LINE_BIN_SHARE
+    return 2 * int(np.ceil(bins - 1))
+
+
 def line_concentration(series, n_lines: int = 20, half_width: int = 3) -> float:
     """Fraction of the variance of ``series`` in its ``n_lines`` strongest spectral lines.
 
     Hann-windowed periodogram of the mean-free series; the strongest bin and its ±``half_width``
     neighbours (the window's main lobe) are taken and removed, ``n_lines`` times. A constant
-    series gives 1.
+    series gives 1. Needs :func:`line_test_samples` samples.
     """
     x = np.asarray(series, dtype=float)
+    need = line_test_samples(n_lines, half_width)
+    if x.size < need:
+        raise ValueError(f"line concentration of {n_lines} lines needs >= {need} samples, got {x.size}")
     x = x - x.mean()
     p = np.abs(np.fft.rfft(x * np.hanning(x.size))) ** 2
     total = p.sum()
@@ -140,8 +154,7 @@ def line_concentration(series, n_lines: int = 20, half_width: int = 3) -> float:
     return float(captured / total)
 
 
-def quasi_periodic_check(samples, tol: float = 1e-6, n_lines: int = 20, concentration: float = 0.95,
-                         min_samples: int = 128) -> bool:
+def quasi_periodic_check(samples, tol: float = 1e-6, n_lines: int = 20, concentration: float = 0.95) -> bool:
     """True for a bounded, non-periodic Poincaré sequence with a discrete (line) spectrum.
 
     Quasi-periodic motion on a 2-torus cuts the Poincaré section in a closed invariant curve;
@@ -149,12 +162,13 @@ def quasi_periodic_check(samples, tol: float = 1e-6, n_lines: int = 20, concentr
     spectrum holds only the lines kρ mod 1 of the Fourier coefficients of f (e.g. Nayfeh &
     Balachandran, Applied Nonlinear Dynamics, 1995, chapter on quasiperiodic solutions).
     Criterion: no period ≤ 32 (tolerance ``tol``) and, in every component that varies, at least
-    ``concentration`` of the variance in ``n_lines`` lines (:func:`line_concentration`).
-    Chaotic sequences have broadband spectra.
+    ``concentration`` of the variance in ``n_lines`` lines (:func:`line_concentration`; needs
+    :func:`line_test_samples` samples). Chaotic sequences have broadband spectra.
     """
     x = _as_2d(samples)
-    if x.shape[0] < min_samples:
-        raise ValueError(f"quasi-periodic check needs >= {min_samples} samples, got {x.shape[0]}")
+    need = line_test_samples(n_lines)
+    if x.shape[0] < need:
+        raise ValueError(f"quasi-periodic check needs >= {need} samples, got {x.shape[0]}")
     if not np.all(np.isfinite(x)) or poincare_period(x, tol) is not None:
         return False
     varying = [x[:, c] for c in range(x.shape[1]) if np.ptp(x[:, c]) > 0]
@@ -169,14 +183,22 @@ def classify(samples, lle=None, *, lle_tol: float = 1e-3, tol: float = 1e-6, rel
     1. "unbounded": a non-finite sample or |x| > ``bound`` (the integration diverged);
     2. "period-n": :func:`poincare_period` finds n ≤ 32 (tolerance ``tol``);
     3. chaos: primarily LLE > ``lle_tol`` (same unit as ``lle``); LLE < −``lle_tol`` is regular;
-       for |LLE| ≤ ``lle_tol`` (zero within tolerance: quasi-periodic or weak chaos) or no LLE
-       the 0-1 test of column ``component`` decides (needs >= 100 samples): K > ``k_threshold``
-       and no line spectrum (:func:`quasi_periodic_check`) → "chaotic";
+       for |LLE| ≤ ``lle_tol`` (zero within tolerance: quasi-periodic or weak chaos) the 0-1 test
+       of column ``component`` (K > ``k_threshold``) and the absence of a line spectrum
+       (:func:`quasi_periodic_check`) → "chaotic" — on records of at least
+       :func:`line_test_samples` samples; on shorter records neither is reliable (the 0-1 test
+       gives K > 0.5 on many tori of 200 samples) and the zero LLE stands: not chaotic. Without
+       an LLE the 0-1 test decides alone (needs >= 100 samples), with the line test where the
+       record is long enough;
     4. a regular response that repeats within ``relaxed_tol`` (a periodic orbit still converging
        at the end of the transient) → "period-n";
-    5. otherwise "quasi-periodic" (bounded, not periodic up to 32, not chaotic).
+    5. LLE < −``lle_tol`` (every direction contracts: an attracting periodic orbit of period > 32,
+       or one not yet reached) → "periodic";
+    6. otherwise "quasi-periodic" (bounded, not periodic up to 32, not chaotic, LLE zero or
+       unknown).
 
-    With ``return_details`` a dict (period, relaxed, lle, K, line_spectrum) is returned as well.
+    With ``return_details`` a dict (period, relaxed, lle, K, line_spectrum) is returned as well
+    (K and line_spectrum None where not evaluated).
     """
     x = _as_2d(samples)
     details = {"period": None, "relaxed": False, "lle": None if lle is None else float(lle), "K": None,
@@ -195,14 +217,14 @@ def classify(samples, lle=None, *, lle_tol: float = 1e-3, tol: float = 1e-6, rel
         if lle_known and lle > lle_tol:
             chaotic = True
         elif not (lle_known and lle < -lle_tol):
-            if x.shape[0] < 100:
-                if not lle_known:
-                    raise ValueError(f"classify: {x.shape[0]} samples are too few for the 0-1 test "
-                                     "(need >= 100) and no Lyapunov exponent is given")
-            else:
+            long_record = x.shape[0] >= line_test_samples()
+            if not lle_known and x.shape[0] < 100:
+                raise ValueError(f"classify: {x.shape[0]} samples are too few for the 0-1 test "
+                                 "(need >= 100) and no Lyapunov exponent is given")
+            if long_record or not lle_known:
                 k = zero_one_test(x[:, component], tol=tol)
-                lines = quasi_periodic_check(x, tol) if x.shape[0] >= 128 else False
-                details["K"], details["line_spectrum"] = k, lines
+                lines = quasi_periodic_check(x, tol) if long_record else False
+                details["K"], details["line_spectrum"] = k, lines if long_record else None
                 chaotic = k > k_threshold and not lines
         if chaotic:
             out = "chaotic"
@@ -211,6 +233,8 @@ def classify(samples, lle=None, *, lle_tol: float = 1e-3, tol: float = 1e-6, rel
             if n is not None:
                 details["period"], details["relaxed"] = n, True
                 out = f"period-{n}"
+            elif lle_known and lle < -lle_tol:
+                out = "periodic"
             else:
                 out = "quasi-periodic"
     return (out, details) if return_details else out

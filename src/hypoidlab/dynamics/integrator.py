@@ -324,8 +324,9 @@ def advance(y, t0, t1, h, p, kc, ks, ec, es, rtol, atol, y_max, max_steps, sides
     """Integrate y (in place) from τ = t0 to exactly τ = t1, landing on every switching event.
 
     Per step: trial step of the proposed size; if its dense δ(θ) crosses δ = ±b at θ* < 1 the
-    step is retaken with size θ*·h (repeated until the crossing sits at the step end, |1 − θ*|
-    < 1e-9), and only then the error test is applied, so no accepted step straddles a kink.
+    step is retaken with size θ*·h (repeated until the crossing sits at the step end,
+    |δ ∓ b| ≤ 1e-12·max(1, b)), and only then the error test is applied, so no accepted step
+    straddles a kink.
     ``sides`` (2 ints) holds the side (+1/−1) of δ − b and δ + b and is updated; ``stats`` =
     [δ_min, δ_max, n_steps, n_rejected, n_events] is updated. Dense samples at τ = hist_start +
     j·hist_dt within (t0, t1] go to hist_t/hist_y while hist_n[0] < len(hist_t).
@@ -420,7 +421,6 @@ def advance(y, t0, t1, h, p, kc, ks, ec, es, rtol, atol, y_max, max_steps, sides
         # accepted
         if not use_events:
             _dense_coeffs(y, ynew, h_try, k1, k3, k4, k5, k6, k7, p, r)
-        truncated = h_try < h
         if which >= 0:
             sides[which] = -sides[which]
             stats[4] += 1
@@ -462,15 +462,12 @@ def advance(y, t0, t1, h, p, kc, ks, ec, es, rtol, atol, y_max, max_steps, sides
         for i in range(n):
             if not (abs(y[i]) <= y_max):
                 return STATUS_UNBOUNDED, h
-        # PI step-size controller (Hairer & Wanner's DOPRI5); after a truncated step the
-        # proposal of the untruncated step is kept
+        # PI step-size controller (Hairer & Wanner's DOPRI5) on the accepted step; after a step
+        # truncated at an event the next one grows from the truncated size
         fac = fac11 / facold ** BETA
         fac = max(1.0 / FAC_MAX, min(1.0 / FAC_MIN, fac / SAFE))
         facold = max(err, 1e-4)
-        if truncated:
-            h = h_try / fac
-        else:
-            h = h_try / fac
+        h = h_try / fac
         if land:
             # the step cut to land on t1 says little about the next one: keep the larger proposal
             h = max(h, h_prop)

@@ -20,6 +20,8 @@ from .dynamics_sweep import REFERENCES
 
 CLASS_LABELS = ("periodic", "quasi-periodic", "chaotic", "unbounded")
 IMPACT_LABELS = (*analysis.IMPACT_REGIMES, "unbounded")
+PERIOD_LONG_NAME = ("period n of a periodic response in mesh periods (0 = not periodic, "
+                    "-1 = periodic with n > 32 or not converged)")
 
 
 def add_arguments(parser):
@@ -74,7 +76,8 @@ def relabel_order(ds: xr.Dataset, order: str | None) -> xr.Dataset:
 
 
 def classify_point(x_n, samples, lle, status, dmin, dmax, b, cls: dict) -> tuple[int, int, int]:
-    """(class code, period n or 0, impact code) of one sweep point."""
+    """(class code, period n, impact code) of one sweep point; n = 0 if not periodic, −1 for a
+    periodic response whose period is not resolved (n > 32 or not converged; LLE < −lle_tol)."""
     if status != 0 or not np.all(np.isfinite(samples)):
         return CLASS_LABELS.index("unbounded"), 0, IMPACT_LABELS.index("unbounded")
     data = np.column_stack([x_n, samples])
@@ -83,6 +86,8 @@ def classify_point(x_n, samples, lle, status, dmin, dmax, b, cls: dict) -> tuple
                                    k_threshold=cls["k_threshold"], component=0)
     if label.startswith("period-"):
         code, period = 0, int(label.split("-")[1])
+    elif label == "periodic":
+        code, period = 0, -1
     else:
         code, period = CLASS_LABELS.index(label), 0
     impact = analysis.impact_regime(np.array([dmin, dmax]), float(b))
@@ -107,8 +112,7 @@ def classify_all(ds: xr.Dataset, cls: dict) -> xr.Dataset:
     ds["response_class"] = variable(code, lead, "1", "response class of the Poincare samples",
                                     flag_values=np.arange(len(CLASS_LABELS), dtype=np.int8),
                                     flag_meanings=" ".join(s.replace("-", "_") for s in CLASS_LABELS))
-    ds["period"] = variable(period, lead, "1",
-                            "period n of a periodic response in mesh periods (0 = not periodic)")
+    ds["period"] = variable(period, lead, "1", PERIOD_LONG_NAME)
     ds["impact_regime"] = variable(impact, lead, "1", "impact regime from the range of delta",
                                    flag_values=np.arange(len(IMPACT_LABELS), dtype=np.int8),
                                    flag_meanings=" ".join(s.replace(" ", "_").replace("-", "_")

@@ -19,7 +19,7 @@ from ..dynamics.model import P_B, STATE_NAMES, deflection
 from ..dynamics.sweep import fresh_state
 from ..io import variable, write_artefact
 from ._common import stage_params
-from .dynamics_gather import CLASS_LABELS, IMPACT_LABELS, classify_point
+from .dynamics_gather import CLASS_LABELS, IMPACT_LABELS, PERIOD_LONG_NAME, classify_point
 from .dynamics_sweep import (
     REFERENCES,
     add_model_arguments,
@@ -70,7 +70,7 @@ def responses(dm, omegas, settings: dict, history_periods: int, points_per_perio
         orders = np.fft.rfftfreq(nt_hist, 1.0 / points_per_period)
     arrays = {k: np.asarray(v) for k, v in out.items()}
     arrays["orders"] = orders
-    arrays["cycles"] = np.arange(nt_hist) / points_per_period
+    arrays["cycles"] = (np.arange(nt_hist) + 1) / points_per_period  # the history starts one step in
     return arrays
 
 
@@ -96,8 +96,7 @@ def run(args):
         "response_class": variable(a["cls"].astype(np.int8), (o,), "1", "response class",
                                    flag_values=np.arange(len(CLASS_LABELS), dtype=np.int8),
                                    flag_meanings=" ".join(x.replace("-", "_") for x in CLASS_LABELS)),
-        "period": variable(a["period"].astype(np.int16), (o,), "1",
-                           "period n in mesh periods (0 = not periodic)"),
+        "period": variable(a["period"].astype(np.int16), (o,), "1", PERIOD_LONG_NAME),
         "impact_regime": variable(a["impact"].astype(np.int8), (o,), "1", "impact regime",
                                   flag_values=np.arange(len(IMPACT_LABELS), dtype=np.int8),
                                   flag_meanings=" ".join(x.replace(" ", "_").replace("-", "_")
@@ -107,7 +106,7 @@ def run(args):
     coords = {
         o: variable(omegas, (o,), "1", "omega_h = Omega_mesh/omega_n"),
         "mesh_cycles": variable(a["cycles"], (t,), "1",
-                                "time since the start of the history in mesh periods"),
+                                "time since the start of the history window in mesh periods"),
         "mesh_order": variable(a["orders"], (f,), "1", "frequency over the mesh frequency"),
         st: variable(np.array(STATE_NAMES), (st,), "1", "dimensionless state component"),
     }
