@@ -2,13 +2,18 @@
 #   make study                      (= snakemake --cores 2, then the report)
 #   snakemake --configfile config/quick.yaml     the same DAG, coarse (tests, CI)
 # Stages talk only through the netCDF artefacts under results/ (docs/architecture.md).
+from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
+
+from hypoidlab.config import ConfigError, validate as validate_section
 
 min_version("9.0")
 
 configfile: "config/config.yaml"
 
 
+# every section against its schema (config/schema/), defaults filled in; an error names the key
+# and the allowed range before anything runs
 validate(config, "config/schema/config.schema.yaml")
 for section, name in [(("spur", "geometry"), "spur_geometry"), (("spur", "fe"), "spur_fe"),
                       (("spur", "ltca"), "spur_ltca"), (("spur", "verify"), "spur_verify"),
@@ -16,10 +21,13 @@ for section, name in [(("spur", "geometry"), "spur_geometry"), (("spur", "fe"), 
                       (("hypoid", "ltca"), "hypoid_ltca"), (("hypoid", "verify"), "hypoid_verify"),
                       (("fourier",), "fourier"),
                       (("dynamics",), "dynamics")]:
-    node = config
-    for key in section:
-        node = node[key]
-    validate(node, f"config/schema/{name}.schema.yaml")
+    parent = config
+    for key in section[:-1]:
+        parent = parent[key]
+    try:
+        parent[section[-1]] = validate_section(parent[section[-1]], name, where=f"config {'.'.join(section)}")
+    except ConfigError as exc:
+        raise WorkflowError(str(exc)) from None
 
 
 include: "workflow/rules/common.smk"

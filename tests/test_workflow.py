@@ -26,12 +26,17 @@ def _snakemake(workdir, *args, timeout=900):
                           text=True, timeout=timeout)
 
 
-def _planned_rules(output: str) -> set[str]:
-    """Rule names of the 'Job stats' table of a dry run."""
+def _planned_jobs(output: str) -> dict[str, int]:
+    """Rule name -> job count of the 'Job stats' table of a dry run."""
     match = re.search(r"Job stats:\n.*?\n-+\s+-+\n(.*?)\ntotal", output, re.S)
     if match is None:
-        return set()
-    return {line.split()[0] for line in match.group(1).strip().splitlines()}
+        return {}
+    return {line.split()[0]: int(line.split()[1]) for line in match.group(1).strip().splitlines()}
+
+
+def _planned_rules(output: str) -> set[str]:
+    """Rule names of the 'Job stats' table of a dry run."""
+    return set(_planned_jobs(output))
 
 
 @pytest.fixture(scope="module")
@@ -118,3 +123,54 @@ def test_sweep_loads_choose_any_ltca_load_and_refuse_others(study):
     run = _snakemake(work, "--configfile", str(changed), "-n")
     assert run.returncode != 0
     assert "dynamics.sweeps.regime.loads: ['123'] not in hypoid.ltca.loads" in run.stdout + run.stderr
+
+
+def _dry_run_with(work, name, change):
+    """Dry run of the quick study with ``change(cfg)`` applied to config/quick.yaml."""
+    cfg = yaml.safe_load((work / "config" / "quick.yaml").read_text())
+    change(cfg)
+    path = work / "config" / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    return _snakemake(work, "--configfile", str(path), "-n", "--quiet", "rules")
+
+
+def test_config_values_rerun_only_the_stages_that_read_them(study):
+    """Each rule gets only the config keys its stage reads (the stage's CONFIG_KEYS)."""
+    work, _ = study
+
+    def tca_key(cfg):
+        cfg["hypoid"]["geometry"]["tca"]["ellipse_every"] += 1
+
+    run = _dry_run_with(work, "tca_key", tca_key)
+    jobs = _planned_jobs(run.stdout + run.stderr)
+    assert run.returncode == 0 and "tca" in jobs, run.stderr[-3000:]
+    assert not {"machine_settings", "surfaces", "hypoid_compliance"} & set(jobs), jobs
+
+    def gear_key(cfg):
+        cfg["hypoid"]["fe"]["gear"]["bore_ratio"] *= 0.9
+
+    run = _dry_run_with(work, "gear_key", gear_key)
+    jobs = _planned_jobs(run.stdout + run.stderr)
+    assert jobs.get("hypoid_compliance") == 1 and "surfaces" not in jobs, jobs
+
+    def response_key(cfg):
+        cfg["dynamics"]["response"]["history_periods"] += 1
+
+    run = _dry_run_with(work, "response_key", response_key)
+    jobs = _planned_jobs(run.stdout + run.stderr)
+    assert "dynamics_response" in jobs, jobs
+    assert not {"dynamics_sweep", "dynamics_gather", "fourier"} & set(jobs), jobs
+
+
+@pytest.mark.parametrize("name, change, message", [
+    ("dyn_load", lambda c: c["dynamics"]["loads"].update(hypoid=[777.0]),
+     "dynamics.loads.hypoid: ['777'] not in hypoid.ltca.loads"),
+    ("max_order", lambda c: c["fourier"].update(max_order=6),
+     "fourier.max_order = 6 needs 2n+1 = 13 samples"),
+    ("sweep_order", lambda c: c["dynamics"]["sweeps"]["omega"].update(orders=[2, 9, "selected"]),
+     "dynamics.sweeps.omega.orders: orders [9] exceed fourier.max_order = 5"),
+])
+def test_inconsistent_sections_stop_before_any_job(study, name, change, message):
+    work, _ = study
+    run = _dry_run_with(work, name, change)
+    assert run.returncode != 0 and message in run.stdout + run.stderr, run.stderr[-3000:]

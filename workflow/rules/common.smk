@@ -5,7 +5,10 @@
 # * `src(...)` lists package source files as inputs, so editing a stage's code reruns exactly
 #   that stage and what depends on it.
 # * `params_json(section)` passes a config section to the CLI as canonical JSON (plain builtins),
-#   so a changed config value reruns its stage (Snakemake's params rerun trigger).
+#   so a changed config value reruns its stage (Snakemake's params rerun trigger); with
+#   `keys=stage_keys(stage)` only the keys that stage reads (its CONFIG_KEYS), so a value reruns
+#   only the stages that read it.
+import ast
 import json
 import os
 import sys
@@ -31,12 +34,25 @@ def schema(name):
     return str(Path(workflow.basedir) / "config" / "schema" / f"{name}.schema.yaml")
 
 
-def params_json(*keys):
-    """The config value at ``config[k0][k1]...`` as canonical JSON text."""
+def params_json(*path, keys=None, **replace):
+    """The config value at ``config[p0][p1]...`` as canonical JSON text; with ``keys`` only those
+    keys of it, with ``replace`` some values replaced."""
     value = config
-    for k in keys:
+    for k in path:
         value = value[k]
-    return json.dumps(value, sort_keys=True)
+    if keys is not None:
+        value = {k: value[k] for k in keys}
+    return json.dumps({**value, **replace}, sort_keys=True)
+
+
+def stage_keys(stage):
+    """The ``CONFIG_KEYS`` tuple of ``hypoidlab.stages.<stage>``, read from its source (the module
+    is not imported: Snakemake parses this file on every run)."""
+    tree = ast.parse((PKG / "stages" / f"{stage}.py").read_text(encoding="utf-8"))
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "CONFIG_KEYS" for t in node.targets):
+            return list(ast.literal_eval(node.value))
+    raise ValueError(f"stages/{stage}.py defines no CONFIG_KEYS")
 
 
 R = config.get("results", "results")

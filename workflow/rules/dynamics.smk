@@ -1,6 +1,6 @@
 # 8-DOF nonlinear dynamics: sweep chunks -> gathered sweeps (classified), responses at chosen
 # omega_h, and the figure notebook 04_dynamics. The meshing source is config fourier.meshing
-# (one value switches spur <-> hypoid for the whole chain); the loads of that source are
+# (hypoid | spur; the sweeps that list loads of one source need others for the other); the loads of that source are
 # config dynamics.loads[<source>].
 # The "selected" Fourier order: when the Fourier stage selects, at a load, an order n (for both k
 # and e) that is also an integer order of the same sweep, the selected sweep is the order-n sweep;
@@ -14,6 +14,18 @@ DYN_MESHING = f"{R}/{DYN_SOURCE}/meshing.nc"
 DYN_FOURIER = f"{R}/fourier/coefficients.nc"
 DYN_LOADS = [f"{float(v):g}" for v in DYN["loads"][DYN_SOURCE]]
 DYN_SWEEPS = DYN["sweeps"]
+if DYN_SOURCE == "hypoid":  # each dynamics load needs its LTCA and Fourier fit
+    _ltca_loads = [f"{float(v):g}" for v in config["hypoid"]["ltca"]["loads"]]
+    if any(v not in _ltca_loads for v in DYN_LOADS):
+        raise WorkflowError(f"config dynamics.loads.hypoid: {[v for v in DYN_LOADS if v not in _ltca_loads]} "
+                            f"not in hypoid.ltca.loads (allowed: {_ltca_loads})")
+for _where, _orders in [*((f"sweeps.{s}.orders", v["orders"]) for s, v in DYN_SWEEPS.items()),
+                        ("response.order", [DYN["response"]["order"]])]:
+    _bad = [o for o in _orders if str(o) != "selected" and int(o) > config["fourier"]["max_order"]]
+    if _bad:
+        raise WorkflowError(f"config dynamics.{_where}: orders {_bad} exceed fourier.max_order = "
+                            f"{config['fourier']['max_order']} (allowed: 1..{config['fourier']['max_order']} "
+                            "or 'selected')")
 DYN_CODE = src("dynamics/model.py", "dynamics/integrator.py", "dynamics/sweep.py", "dynamics/__init__.py",
                "meshing.py", "stages/dynamics_sweep.py")
 
@@ -115,7 +127,8 @@ rule dynamics_sweep:
     output:
         f"{R}/dynamics/chunks/{{sweep}}_L{{load}}_O{{order}}_c{{chunk}}.nc",
     params:
-        p=params_json("dynamics"),
+        p=lambda w: params_json("dynamics", keys=stage_keys("dynamics_sweep"),
+                                sweeps={w.sweep: DYN_SWEEPS[w.sweep]}),
     log:
         f"{LOGS}/dynamics_sweep_{{sweep}}_L{{load}}_O{{order}}_c{{chunk}}.log",
     benchmark:
@@ -134,7 +147,7 @@ rule dynamics_gather:
     output:
         f"{R}/dynamics/{{sweep}}_L{{load}}_O{{order}}.nc",
     params:
-        p=params_json("dynamics"),
+        p=params_json("dynamics", keys=stage_keys("dynamics_gather")),
     log:
         f"{LOGS}/dynamics_gather_{{sweep}}_L{{load}}_O{{order}}.log",
     benchmark:
@@ -154,7 +167,7 @@ rule dynamics_response:
     output:
         f"{R}/dynamics/response_L{{load}}_O{{order}}.nc",
     params:
-        p=params_json("dynamics"),
+        p=params_json("dynamics", keys=stage_keys("dynamics_response")),
     log:
         f"{LOGS}/dynamics_response_L{{load}}_O{{order}}.log",
     benchmark:

@@ -2,7 +2,14 @@
 # config fourier.meshing), with order selection; the figure notebook 03_fourier_fits.
 # A checkpoint: the dynamics rules read the selected orders from its output to reuse the sweep
 # chunks of an integer order the selection resolves to (workflow/rules/dynamics.smk).
-FOURIER_MESHING = f"{R}/{config['fourier'].get('meshing', 'hypoid')}/meshing.nc"
+from hypoidlab.fourier import check_params as check_fourier_params
+
+FOURIER_SOURCE = config["fourier"].get("meshing", "hypoid")
+FOURIER_MESHING = f"{R}/{FOURIER_SOURCE}/meshing.nc"
+try:  # the fit needs 2 max_order + 1 roll positions per mesh cycle: checked before any work
+    check_fourier_params(config["fourier"], int(config[FOURIER_SOURCE]["ltca"]["n_roll"]))
+except ConfigError as exc:
+    raise WorkflowError(f"config {exc}") from None
 FOURIER_FIGURES = ["fourier_tvms_fits", "fourier_lte_fits", "fourier_r2"]
 
 

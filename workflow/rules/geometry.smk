@@ -15,12 +15,12 @@ _HYPOID_GEOMETRY_CODE = ["geometry/hypoid/__init__.py", "geometry/hypoid/blank.p
 rule machine_settings:
     input:
         case=config["hypoid"]["case"],
-        schema=[schema("hypoid_settings"), schema("hypoid_geometry")],
+        schema=[schema("hypoid_case"), schema("hypoid_settings"), schema("hypoid_geometry")],
         code=src(*_HYPOID_GEOMETRY_CODE, "contact/separation.py"),
     output:
         f"{R}/hypoid/settings.nc",
     params:
-        p=params_json("hypoid", "geometry"),
+        p=params_json("hypoid", "geometry", keys=stage_keys("machine_settings")),
     log:
         f"{LOGS}/machine_settings.log",
     benchmark:
@@ -33,12 +33,12 @@ rule surfaces:
     input:
         case=config["hypoid"]["case"],
         settings=rules.machine_settings.output[0],
-        schema=[schema("hypoid_settings"), schema("hypoid_geometry")],
+        schema=[schema("hypoid_case"), schema("hypoid_settings"), schema("hypoid_geometry")],
         code=src(*_HYPOID_GEOMETRY_CODE, "contact/separation.py", "stages/surfaces.py"),
     output:
         f"{R}/hypoid/surfaces.nc",
     params:
-        p=params_json("hypoid", "geometry"),
+        p=params_json("hypoid", "geometry", keys=stage_keys("surfaces")),
     log:
         f"{LOGS}/surfaces.log",
     benchmark:
@@ -53,12 +53,12 @@ rule tca:
         case=config["hypoid"]["case"],
         settings=rules.machine_settings.output[0],
         surfaces=rules.surfaces.output[0],
-        schema=schema("hypoid_geometry"),
+        schema=[schema("hypoid_case"), schema("hypoid_settings"), schema("hypoid_geometry")],
         code=src(*_HYPOID_GEOMETRY_CODE, "contact/separation.py", "stages/tca.py"),
     output:
         f"{R}/hypoid/tca.nc",
     params:
-        p=params_json("hypoid", "geometry"),
+        p=params_json("hypoid", "geometry", keys=stage_keys("tca")),
     log:
         f"{LOGS}/tca.log",
     benchmark:
@@ -74,7 +74,7 @@ rule notebook_hypoid_geometry:
         settings=rules.machine_settings.output[0],
         surfaces=rules.surfaces.output[0],
         tca=rules.tca.output[0],
-        code=src("plotting/hypoid.py", "plotting/__init__.py"),
+        code=src("plotting/hypoid.py", "plotting/style.py", "plotting/__init__.py"),
     output:
         html=f"{R}/notebooks/02_hypoid_geometry.html",
         figs=[

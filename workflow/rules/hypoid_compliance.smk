@@ -16,7 +16,7 @@ rule hypoid_compliance:
     wildcard_constraints:
         member="pinion|gear",
     params:
-        p=params_json("hypoid", "fe"),
+        p=lambda w: params_json("hypoid", "fe", keys=[*stage_keys("hypoid_compliance"), w.member]),
     log:
         f"{LOGS}/hypoid_compliance_{{member}}.log",
     benchmark:

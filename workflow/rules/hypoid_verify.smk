@@ -13,10 +13,10 @@ if HYPOID_VERIFY.get("enabled", False) and not any(
                      "the study's meshing artefact)")
 
 
-def hypoid_fe_refined_params():
-    fe = dict(config["hypoid"]["fe"])
-    fe["refinement"] = float(fe.get("refinement", 1.0)) * float(HYPOID_VERIFY.get("refinement", 1.5))
-    return json.dumps(fe, sort_keys=True)
+def hypoid_fe_refined_params(wildcards):
+    refinement = float(config["hypoid"]["fe"]["refinement"]) * float(HYPOID_VERIFY.get("refinement", 1.5))
+    return params_json("hypoid", "fe", keys=[*stage_keys("hypoid_compliance"), wildcards.member],
+                       refinement=refinement)
 
 
 def hypoid_ltca_verify_params():
@@ -29,7 +29,7 @@ use rule hypoid_compliance as hypoid_compliance_refined with:
     output:
         f"{R}/hypoid/compliance_{{member}}_refined.nc",
     params:
-        p=hypoid_fe_refined_params(),
+        p=hypoid_fe_refined_params,
     log:
         f"{LOGS}/hypoid_compliance_{{member}}_refined.log",
     benchmark:

@@ -373,7 +373,7 @@ def build_model(meshing: xr.Dataset, fourier_ds: xr.Dataset, load: float, order,
     n = loa / norm
     lam_p = float(meshing["lambda_pinion"].values[li].mean())
     lam_g = float(meshing["lambda_gear"].values[li].mean())
-    members = params.get("members", {})
+    members = params["members"]
 
     def attr(name):
         v = members.get(name)
@@ -400,7 +400,7 @@ def build_model(meshing: xr.Dataset, fourier_ds: xr.Dataset, load: float, order,
     else:
         ecos = -lam_g * fourier_ds["lte_cos"].values[fi, ne - 1, :ne]
         esin = -lam_g * fourier_ds["lte_sin"].values[fi, ne - 1, :ne]
-    if not params.get("te_excitation", True):
+    if not params["te_excitation"]:
         ecos = esin = np.zeros(0)
     z1 = int(meshing.attrs["z_pinion"])
     mesh_omega = 2.0 * np.pi * float(np.asarray(meshing.attrs["mesh_frequency"]))

@@ -16,9 +16,16 @@ def add_params_argument(parser: argparse.ArgumentParser, section: str) -> None:
     )
 
 
-def stage_params(args: argparse.Namespace, schema_name: str) -> dict:
-    """Parse ``--params`` and validate it against ``config/schema/<schema_name>.schema.yaml``."""
-    return validate(parse_params(args.params), schema_name, where=f"--params ({schema_name})")
+def stage_params(args: argparse.Namespace, schema_name: str, keys=None) -> dict:
+    """Parse ``--params`` and validate it against ``config/schema/<schema_name>.schema.yaml``.
+
+    With ``keys`` (the section keys the stage reads, its ``CONFIG_KEYS``) only those are kept, so
+    the stage can read no other (a KeyError, never a silent schema default) and its provenance
+    records exactly them. The workflow passes each rule the same keys (``params_json(...,
+    keys=stage_keys(stage))``), so a config value reruns only the stages that read it.
+    """
+    params = validate(parse_params(args.params), schema_name, where=f"--params ({schema_name})")
+    return params if keys is None else {k: params[k] for k in keys}
 
 
 class Progress:

@@ -20,6 +20,8 @@ from .dynamics_sweep import REFERENCES
 
 CLASS_LABELS = ("periodic", "quasi-periodic", "chaotic", "unbounded")
 IMPACT_LABELS = (*analysis.IMPACT_REGIMES, "unbounded")
+#: the keys of the dynamics section this stage reads
+CONFIG_KEYS = ("classification",)
 PERIOD_LONG_NAME = ("period n of a periodic response in mesh periods (0 = not periodic, "
                     "-1 = periodic with n > 32 or not converged)")
 
@@ -121,7 +123,7 @@ def classify_all(ds: xr.Dataset, cls: dict) -> xr.Dataset:
 
 
 def run(args):
-    params = stage_params(args, "dynamics")
+    params = stage_params(args, "dynamics", CONFIG_KEYS)
     chunks = [read_artefact(p, kind="dynamics-sweep-chunk") for p in args.chunks]
     ds = classify_all(relabel_order(concatenate(chunks), args.order), params["classification"])
     write_artefact(ds, args.out, title=f"dynamics sweep '{ds.attrs['sweep']}' at {ds.attrs['load']:g} N m, "

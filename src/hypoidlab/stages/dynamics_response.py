@@ -29,6 +29,11 @@ from .dynamics_sweep import (
     settings_of,
 )
 
+#: the keys of the dynamics section this stage reads: the model's and the integration settings
+#: (as dynamics-sweep), the responses and the classification
+CONFIG_KEYS = ("backlash", "length_scale", "zeta", "te_excitation", "phase", "members", "bearings",
+               "transient", "sampled", "initial_offset", "integrator", "response", "classification")
+
 
 def add_arguments(parser):
     add_model_arguments(parser)
@@ -75,7 +80,7 @@ def responses(dm, omegas, settings: dict, history_periods: int, points_per_perio
 
 
 def run(args):
-    params = stage_params(args, "dynamics")
+    params = stage_params(args, "dynamics", CONFIG_KEYS)
     order = parse_order(args.order)
     settings = settings_of(params)
     rp = params["response"]

@@ -28,6 +28,10 @@ PARAMETER = {
     "damping": ("zeta", "1", "mesh damping ratio zeta"),
     "backlash": ("backlash", "m", "total backlash 2b"),
 }
+#: the keys of the dynamics section this stage reads: the model's (backlash … bearings), the
+#: integration settings and, of ``sweeps``, the sweep being run
+CONFIG_KEYS = ("backlash", "length_scale", "zeta", "te_excitation", "phase", "members", "bearings",
+               "transient", "sampled", "initial_offset", "integrator", "sweeps")
 REFERENCES = ("Wang et al. (2024) Adv. Mech. Eng. doi:10.1177/16878132241261471 (8-DOF hypoid model); "
               "Kahraman & Singh (1990) J. Sound Vib. 142:49-75 (backlash oscillator); Dormand & Prince "
               "(1980) J. Comput. Appl. Math. 6:19-26; Hairer, Norsett & Wanner (1993) Solving ODE I; "
@@ -144,9 +148,10 @@ def chunk_dataset(res: dict, dims_lead: tuple[str, ...], coords: dict, attrs: di
 
 
 def run(args):
-    params = stage_params(args, "dynamics")
+    params = stage_params(args, "dynamics", CONFIG_KEYS)
+    params["sweeps"] = {args.sweep: params["sweeps"][args.sweep]}
     order = parse_order(args.order)
-    spec = params["sweeps"]["regime" if args.sweep == "regime" else args.sweep]
+    spec = params["sweeps"][args.sweep]
     settings = settings_of(params)
     model, dm, orders = load_model(params, args.meshing, args.fourier, args.load, order)
     attrs = common_attrs(model, dm, orders, args.load, order)

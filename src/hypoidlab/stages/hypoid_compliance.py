@@ -33,6 +33,9 @@ from ._common import Progress, add_params_argument, stage_params
 
 KIND = "hypoid-compliance"
 SCHEMA = "hypoid_fe"
+#: the keys of hypoid.fe this stage reads, besides the subsection of its member (pinion | gear)
+CONFIG_KEYS = ("side", "n_teeth", "max_offset", "element", "refinement", "mesh", "patch", "fillet_max_slope",
+               "clamp_cut_faces", "full_ring_correction", "quadrature_order")
 REFERENCES = ("Boussinesq half-space: Johnson, Contact Mechanics (1985) §3.2; influence-coefficient "
               "LTCA: Conry & Seireg (1973); 27-node hexahedra: scikit-fem (Gustafsson & McBain 2020)")
 
@@ -108,7 +111,7 @@ def member_inputs(blank, member: str, params: dict, drive: FlankGrid, lift: floa
 
 
 def run(args):
-    params = stage_params(args, SCHEMA)
+    params = stage_params(args, SCHEMA, (*CONFIG_KEYS, args.member))
     full_ring = params[args.member]["full_ring"]
     if params["n_teeth"] % 2 == 0 and not full_ring:
         raise ConfigError(f"--params ({SCHEMA}): key 'n_teeth' must be odd, got {params['n_teeth']}")

@@ -13,6 +13,9 @@ from ..config import validate
 from ..io import write_artefact
 from ._common import add_params_argument, stage_params
 
+#: the keys of hypoid.geometry this stage reads
+CONFIG_KEYS = ("synthesis_iterations", "pinion_top_fraction")
+
 
 def add_arguments(parser):
     add_params_argument(parser, "hypoid.geometry")
@@ -36,7 +39,7 @@ def run(args):
     from ..geometry.hypoid.machine import settings_dataset
     from ..geometry.hypoid.synthesis import design_settings
 
-    params = stage_params(args, "hypoid_geometry")
+    params = stage_params(args, "hypoid_geometry", CONFIG_KEYS)
     case, _, pair, settings = load_pair(args.case)
     # the pinion blade edge radius must fit the point width (fails before the synthesis)
     from ..geometry.hypoid.machine import SIDES, check_pinion_edge_radius, formate_gear_generator

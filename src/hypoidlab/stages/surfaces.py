@@ -17,6 +17,9 @@ import xarray as xr
 from ..io import read_artefact, write_artefact
 from ._common import add_params_argument, stage_params
 
+#: the keys of hypoid.geometry this stage reads
+CONFIG_KEYS = ("gear_grid", "pinion_grid", "root_margin", "pinion_top_fraction")
+
 
 def add_arguments(parser):
     add_params_argument(parser, "hypoid.geometry")
@@ -129,7 +132,7 @@ def run(args):
     from ..geometry.hypoid.tca import generator_phases, placements
     from .machine_settings import load_pair
 
-    params = stage_params(args, "hypoid_geometry")
+    params = stage_params(args, "hypoid_geometry", CONFIG_KEYS)
     _, _, pair, settings = load_pair(args.case)
     gens = generators_from_dataset(read_artefact(args.settings, kind="hypoid-settings"))
     grids, ease = build_surfaces(pair, gens, params)

@@ -13,6 +13,9 @@ import xarray as xr
 from ..io import read_artefact, write_artefact
 from ._common import add_params_argument, stage_params
 
+#: the keys of hypoid.geometry this stage reads
+CONFIG_KEYS = ("tca", "assembly_errors", "sensitivity")
+
 
 def add_arguments(parser):
     add_params_argument(parser, "hypoid.geometry")
@@ -32,7 +35,7 @@ def run(args):
     from ..geometry.hypoid.tca import ERROR_KINDS, analyse_side
     from .machine_settings import load_pair
 
-    params = stage_params(args, "hypoid_geometry")
+    params = stage_params(args, "hypoid_geometry", CONFIG_KEYS)
     _, _, pair, _ = load_pair(args.case)
     gens = generators_from_dataset(read_artefact(args.settings, kind="hypoid-settings"))
     surf = read_artefact(args.surfaces, kind="hypoid-surfaces")
