@@ -11,7 +11,6 @@ from hypoidlab.cli import main
 from hypoidlab.config import ConfigError
 from hypoidlab.io import ArtefactError, read_artefact, write_artefact
 from hypoidlab.meshing import VARIABLES, build_meshing, mesh_period
-from hypoidlab.stages import fourier as stage
 
 TWO_PI = 2 * np.pi
 
@@ -295,9 +294,9 @@ def test_stage_refuses_bad_config_and_artefacts(tmp_path, capsys):
 
 def test_check_params_direct():
     p = {"max_order": 4, "kept_orders": [2], "selection": {"rule": "r2_threshold", "r2_threshold": 0.9}}
-    stage.check_params(p, 9)
+    fourier.check_params(p, 9)
     with pytest.raises(ConfigError, match="max_order <= 3"):
-        stage.check_params(p, 8)
+        fourier.check_params(p, 8)
 
 
 def test_stage_reads_only_meshing_kind(tmp_path, capsys):

@@ -40,6 +40,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .config import ConfigError
+
 RULES = ("r2_threshold", "adjusted_r2_max")
 
 
@@ -236,3 +238,17 @@ def select_order(r2, adj_r2, rule: str = "r2_threshold", threshold: float = 0.99
     else:
         raise FourierError(f"unknown order-selection rule '{rule}' (allowed: one of {list(RULES)})")
     return n, bool(r2[n - 1] >= threshold)
+
+
+def check_params(params: dict, n_roll: int | None = None) -> None:
+    """Cross-key checks the schema cannot express; raise ConfigError naming the key and range."""
+    n_max = params["max_order"]
+    bad = [n for n in params["kept_orders"] if n > n_max]
+    if bad:
+        raise ConfigError(f"fourier.kept_orders: orders {bad} exceed fourier.max_order = {n_max} "
+                          f"(allowed: 1..{n_max})")
+    if n_roll is not None and 2 * n_max + 1 > n_roll:
+        raise ConfigError(
+            f"fourier.max_order = {n_max} needs 2n+1 = {2 * n_max + 1} samples per mesh cycle, the "
+            f"meshing artefact has {n_roll} roll positions (allowed: max_order <= {(n_roll - 1) // 2})"
+        )

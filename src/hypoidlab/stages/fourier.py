@@ -17,7 +17,6 @@ import numpy as np
 import xarray as xr
 
 from .. import fourier
-from ..config import ConfigError
 from ..io import read_artefact, variable, write_artefact, write_atomic
 from ..meshing import ATTRS, KIND, validate_meshing
 from ._common import add_params_argument, stage_params
@@ -41,20 +40,6 @@ def add_arguments(parser):
     parser.add_argument("--out", required=True, help="coefficients artefact to write (netCDF)")
     parser.add_argument("--tvms-csv", required=True, help="table of the selected TVMS coefficients (CSV)")
     parser.add_argument("--lte-csv", required=True, help="table of the selected LTE coefficients (CSV)")
-
-
-def check_params(params: dict, n_roll: int | None = None) -> None:
-    """Cross-key checks the schema cannot express; raise ConfigError naming the key and range."""
-    n_max = params["max_order"]
-    bad = [n for n in params["kept_orders"] if n > n_max]
-    if bad:
-        raise ConfigError(f"fourier.kept_orders: orders {bad} exceed fourier.max_order = {n_max} "
-                          f"(allowed: 1..{n_max})")
-    if n_roll is not None and 2 * n_max + 1 > n_roll:
-        raise ConfigError(
-            f"fourier.max_order = {n_max} needs 2n+1 = {2 * n_max + 1} samples per mesh cycle, the "
-            f"meshing artefact has {n_roll} roll positions (allowed: max_order <= {(n_roll - 1) // 2})"
-        )
 
 
 def mesh_phase(ds: xr.Dataset) -> np.ndarray:
@@ -189,9 +174,9 @@ def write_csv(rows: list[list[str]], path: str | os.PathLike) -> Path:
 
 def run(args):
     params = stage_params(args, "fourier")
-    check_params(params)
+    fourier.check_params(params)
     mesh = validate_meshing(read_artefact(args.meshing, kind=KIND), source=str(args.meshing))
-    check_params(params, mesh.sizes["roll"])
+    fourier.check_params(params, mesh.sizes["roll"])
     ds = build_dataset(mesh, params)
     write_artefact(ds, args.out, title="Fourier series of mesh stiffness and loaded transmission error",
                    stage="fourier", config_section=params, inputs=[args.meshing],
