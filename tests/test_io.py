@@ -3,6 +3,11 @@
 import csv
 import hashlib
 import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -69,3 +74,35 @@ def test_fourier_csv_is_atomic_and_readable(tmp_path):
     with pytest.raises(csv.Error):
         write_csv([["ok"], 5], tmp_path / "u.csv")  # 5 is not a row
     assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv"]
+
+
+def test_git_commit_names_the_project_checkout_only(tmp_path):
+    """The recorded commit is that of the checkout holding src/hypoidlab, '-dirty' when src/
+    differs from it, and 'unknown' for a copy nested in another repository."""
+    pkg = Path(__file__).resolve().parents[1] / "src" / "hypoidlab"
+
+    def git(where, *args):
+        return subprocess.run(["git", "-C", str(where), "-c", "user.name=t", "-c", "user.email=t@t", *args],
+                              capture_output=True, text=True, check=True).stdout.strip()
+
+    def recorded(project):
+        code = "from hypoidlab.io import git_commit; print(git_commit())"
+        env = {"PYTHONPATH": str(project / "src"), "PATH": os.environ["PATH"]}
+        return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                              check=True).stdout.strip()
+
+    outer = tmp_path / "outer"
+    project = outer / "project"
+    shutil.copytree(pkg, project / "src" / "hypoidlab", ignore=shutil.ignore_patterns("__pycache__"))
+    git(outer, "init", "-q")
+    git(outer, "add", ".")
+    git(outer, "commit", "-qm", "outer")
+    assert recorded(project) == "unknown"  # nested copy: not the project's own checkout
+    git(project, "init", "-q")
+    git(project, "add", ".")
+    git(project, "commit", "-qm", "project")
+    head = git(project, "rev-parse", "HEAD")
+    assert recorded(project) == head
+    with open(project / "src" / "hypoidlab" / "io.py", "a") as fh:
+        fh.write("\n# edited\n")
+    assert recorded(project) == head + "-dirty"

@@ -13,6 +13,7 @@ Every artefact is a CF-1.10 netCDF-4 file written through :func:`write_artefact`
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -39,17 +40,25 @@ def config_hash(section: Mapping | None) -> str:
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
+@functools.lru_cache(maxsize=1)
 def git_commit() -> str:
-    """Commit of the source tree the package runs from, or ``"unknown"``."""
-    here = Path(__file__).resolve().parent
+    """Commit of the project the package runs from (``src/hypoidlab`` of a git checkout), with
+    ``-dirty`` when its ``src/`` differs from that commit; ``"unknown"`` outside such a checkout
+    (an installed copy, or a copy nested in another repository)."""
+    root = Path(__file__).resolve().parents[2]
+
+    def git(*args):
+        return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True,
+                              timeout=10, check=True).stdout.strip()
+
     try:
-        out = subprocess.run(
-            ["git", "-C", str(here), "rev-parse", "HEAD"],
-            capture_output=True, text=True, timeout=10, check=True,
-        )
-        return out.stdout.strip() or "unknown"
+        if Path(git("rev-parse", "--show-toplevel")).resolve() != root:
+            return "unknown"
+        commit = git("rev-parse", "HEAD")
+        dirty = git("status", "--porcelain", "--untracked-files=no", "--", "src")
     except (OSError, subprocess.SubprocessError):
         return "unknown"
+    return (commit + ("-dirty" if dirty else "")) if commit else "unknown"
 
 
 def check_metadata(ds: xr.Dataset) -> None:
