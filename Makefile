@@ -6,15 +6,19 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= 2
+# the installer and the build backend, pinned like the dependencies (the package is built
+# without build isolation, against this setuptools)
+PIP_VERSION        := 26.3
+SETUPTOOLS_VERSION := 80.9.0
 
 .PHONY: study quick test lint clean venv
 
 venv: $(STAMP)
 
-$(STAMP): pyproject.toml requirements.lock
+$(STAMP): pyproject.toml requirements.lock Makefile
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -c requirements.lock -e ".[test]"
+	$(BIN)/python -m pip install --quiet pip==$(PIP_VERSION) setuptools==$(SETUPTOOLS_VERSION)
+	$(BIN)/python -m pip install --quiet --no-build-isolation -c requirements.lock -e ".[test]"
 	touch $(STAMP)
 
 # the report is rebuilt only when a result, a caption, a rule or the config is newer than it
