@@ -42,7 +42,10 @@ properties:
     minimum: 0
     maximum: 0.3
     default: 0.03
-    description: first grid row above the lower flank boundary, fraction of the flank depth (1)
+    description: >
+      first row of the gear flank grid above its lower boundary (where the edge-radius fillet
+      meets the flank), fraction of the flank depth; the pinion grid starts on its lower boundary,
+      the clearance line the gear tip reaches (1)
   tca:
     type: object
     additionalProperties: false

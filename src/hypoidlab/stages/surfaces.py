@@ -35,7 +35,8 @@ def build_surfaces(pair, gens, params):
     from ..geometry.hypoid.surfaces import check_not_pointed, flank_grid
 
     gg, pg = params["gear_grid"], params["pinion_grid"]
-    u0 = params["root_margin"]
+    u0 = params["root_margin"]  # the gear's first row above its fillet junction; the pinion's
+    # lowest row lies on its lower boundary, the clearance line the gear tip reaches
     clearance = pair.pinion.h_fm - pair.gear.h_am
     depth = pair.pinion.h_fm + pair.pinion.h_am
     out, ease = {}, {}
@@ -45,7 +46,7 @@ def build_surfaces(pair, gens, params):
         info["params"] = X
         out[("gear", side)] = (grid, info)
         p = gens[(side, "pinion")]
-        grid, X, info = flank_grid(p, pair.pinion, "pinion", side, pg["nu"], pg["nv"], u0=u0,
+        grid, X, info = flank_grid(p, pair.pinion, "pinion", side, pg["nu"], pg["nv"], u0=0.0,
                                    u1=params["pinion_top_fraction"],
                                    root_lift=clearance, depth_for_lift=depth, max_lifts=8)
         info["params"] = X
@@ -53,7 +54,7 @@ def build_surfaces(pair, gens, params):
         wk = info["width_factor"]
         try:
             conj, _, _ = flank_grid(gens[(side, "pinion_conjugate")], pair.pinion, "pinion", side,
-                                    pg["nu"], pg["nv"], u0=u0, u1=info["u_top"],
+                                    pg["nu"], pg["nv"], u0=0.0, u1=info["u_top"],
                                     width=(wk * pair.pinion.b_toe, wk * pair.pinion.b_heel),
                                     root_lift=info["root_lift"])
             ease[side] = ((conj.position - grid.position) * conj.normal).sum(-1)
