@@ -149,7 +149,7 @@ dynamics:
   backlash: 7.2e-05
   length_scale: null
   zeta: 0.06
-  te_excitation: true
+  te_excitation: loaded   # loaded | unloaded | none (docs/dynamics.md: the paper's loaded TE)
   phase: 0.0
   members: {}
   bearings:

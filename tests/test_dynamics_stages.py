@@ -197,3 +197,35 @@ def test_poincare_phase_of_the_config_reaches_the_model(artefacts):
         assert ds.attrs["poincare_phase"] == phase
         samples.append(ds["x_n"].values)
     assert np.abs(samples[1] - samples[0]).max() > 1e-3 * np.abs(samples[0]).max()
+
+
+@pytest.mark.parametrize("source, doubled", [("unloaded", False), ("loaded", True)])
+def test_quasi_static_response_and_the_te_source(source, doubled):
+    """Quasi-statically the mesh equation k(ψ)(δ − e(ψ)) = F_0 gives δ = e + F_0/k. With e from the
+    unloaded TE and the secant TVMS that is the LTCA's loaded TE (−λ_g lte); with e from the loaded
+    TE (the paper's excitation) the elastic deflection F_0/k = ced is counted twice."""
+    from hypoidlab.dynamics.model import build_model
+
+    mesh = synthetic_meshing()
+    lam = float(mesh["lambda_gear"].values[0, 0])
+    ute = mesh["ute"].values
+    mesh["lte"].values[:] = ute[None, :] - mesh["ced"].values / lam  # lte = ute − θ, ced = λ_g θ
+    fp = validate({"meshing": "hypoid", "max_order": 8, "kept_orders": [2]}, "fourier")
+    four = fourier_stage.build_dataset(mesh, fp)
+    params = validate({"te_excitation": source}, "dynamics")
+    psi = 10 * mesh["roll"].values
+    for il, load in enumerate(LOADS):
+        m = build_model(mesh, four, load, 8, params)
+        j = np.arange(1, m.e_cos.size + 1)
+        e = m.e_cos @ np.cos(np.outer(j, psi)) + m.e_sin @ np.sin(np.outer(j, psi))
+        jk = np.arange(1, m.k_cos.size + 1)
+        k = m.k_mean * (1 + m.k_cos @ np.cos(np.outer(jk, psi)) + m.k_sin @ np.sin(np.outer(jk, psi)))
+        delta = e + m.f0 / k  # the quasi-static mesh approach, mean TE term not excited
+        target = -lam * mesh["lte"].values[il]
+        ced = mesh["ced"].values[il]
+        fluct = delta - delta.mean(), target - target.mean()
+        if doubled:
+            np.testing.assert_allclose(fluct[0], fluct[1] + ced - ced.mean(), atol=1e-3 * np.ptp(ced))
+            assert np.ptp(fluct[0] - fluct[1]) > 0.5 * np.ptp(ced)
+        else:
+            np.testing.assert_allclose(fluct[0], fluct[1], atol=1e-3 * np.ptp(ced))

@@ -68,9 +68,13 @@ properties:
     default: 0.06
     description: mesh damping ratio zeta = c_m / (2 sqrt(k_m m_e)) (dimensionless)
   te_excitation:
-    type: boolean
-    default: true
-    description: include the loaded TE excitation e = -lambda_g TE (false = stiffness excitation only)
+    enum: [loaded, unloaded, none]
+    default: loaded
+    description: >
+      transmission-error excitation e = -lambda_g TE: the Fourier fit of the loaded TE (the
+      paper's choice; with the secant TVMS it counts the mean elastic deflection twice, see
+      docs/dynamics.md), of the unloaded TE (consistent with the secant TVMS: the quasi-static
+      response is the loaded TE), or none (stiffness excitation only)
   phase:
     type: number
     default: 0.0

@@ -64,7 +64,7 @@ def dyn_run_order(wildcards):
         return "selected"
     from hypoidlab.stages.dynamics_sweep import alias_order
 
-    return alias_order(checkpoints.fourier.get().output.nc, float(wildcards.load), ints)
+    return alias_order(checkpoints.fourier.get().output.nc, float(wildcards.load), ints, DYN["te_excitation"])
 
 
 def dyn_chunks(wildcards):

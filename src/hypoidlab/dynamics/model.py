@@ -354,13 +354,21 @@ def resolve_order(fourier_ds: xr.Dataset, quantity: str, load_index: int, order)
     return n
 
 
+#: te_excitation -> the Fourier-fitted quantity of the TE excitation (None: no TE excitation).
+#: With the secant TVMS k = emf/ced, the static solution of the mesh equation k (δ − e) = F_0 is
+#: δ = e + ced; e from the unloaded TE gives δ = −λ_g·lte (the LTCA's loaded TE), e from the loaded
+#: TE gives −λ_g·lte + ced, the elastic deflection counted twice (the paper's excitation).
+TE_SOURCES = {"loaded": "lte", "unloaded": "ute", "none": None}
+
+
 def build_model(meshing: xr.Dataset, fourier_ds: xr.Dataset, load: float, order, params: dict
                 ) -> GearPairModel:
     """The dimensional model at gear torque ``load`` (N m) with Fourier ``order`` (int or "selected").
 
     Line of action and rotation radii: cycle means of ``loa``, ``lambda_pinion``, ``lambda_gear``
     of the meshing artefact; k_m and the stiffness/TE harmonics from the Fourier artefact
-    (k(ψ) = k_m(1 + Σ (a_j cos jψ + b_j sin jψ)/k_m), e(ψ) = −λ_g TE(ψ)); masses and inertias from
+    (k(ψ) = k_m(1 + Σ (a_j cos jψ + b_j sin jψ)/k_m), e(ψ) = −λ_g TE(ψ), TE the loaded or the
+    unloaded TE or none by ``params['te_excitation']``, :data:`TE_SOURCES`); masses and inertias from
     the meshing attributes unless ``params['members']`` gives them; F_0 = T_g/λ_g.
     """
     li = _load_index(meshing["load"].values, load, "meshing artefact")
@@ -386,8 +394,9 @@ def build_model(meshing: xr.Dataset, fourier_ds: xr.Dataset, load: float, order,
                               br["damping_ratio"])
     kg, cg = bearing_matrices(meshing.attrs["gear_axis"], mg, br["gear_radial"], br["gear_axial"],
                               br["damping_ratio"])
+    te = TE_SOURCES[params["te_excitation"]]
     nk = resolve_order(fourier_ds, "tvms", fi, order)
-    ne = resolve_order(fourier_ds, "lte", fi, order)
+    ne = resolve_order(fourier_ds, te, fi, order) if te else 0
     if nk == 0:
         km = float(meshing["tvms"].values[li].mean())
         kcos = ksin = np.zeros(0)
@@ -398,10 +407,8 @@ def build_model(meshing: xr.Dataset, fourier_ds: xr.Dataset, load: float, order,
     if ne == 0:
         ecos = esin = np.zeros(0)
     else:
-        ecos = -lam_g * fourier_ds["lte_cos"].values[fi, ne - 1, :ne]
-        esin = -lam_g * fourier_ds["lte_sin"].values[fi, ne - 1, :ne]
-    if not params["te_excitation"]:
-        ecos = esin = np.zeros(0)
+        ecos = -lam_g * fourier_ds[f"{te}_cos"].values[fi, ne - 1, :ne]
+        esin = -lam_g * fourier_ds[f"{te}_sin"].values[fi, ne - 1, :ne]
     z1 = int(meshing.attrs["z_pinion"])
     mesh_omega = 2.0 * np.pi * float(np.asarray(meshing.attrs["mesh_frequency"]))
     model = GearPairModel(

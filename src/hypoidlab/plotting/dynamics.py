@@ -81,7 +81,7 @@ def bifurcation_figure(sweeps: list, xlabel: str, xscale: float = 1.0, passes=("
             ax.plot([], [], ".", color=colour, label=label)
         ax.set_ylabel(r"$x_n$")
         ax.set_title(f"{_load_label(ds)}, Fourier order {ds.attrs['fourier_order']} "
-                     f"(k: {ds.attrs['tvms_order']}, e: {ds.attrs['lte_order']})", loc="left")
+                     f"(k: {ds.attrs['tvms_order']}, e: {ds.attrs['te_order']})", loc="left")
         ax.legend(frameon=False, ncol=3, markerscale=2)
     axes[-1, 0].set_xlabel(xlabel)
     return fig

@@ -67,8 +67,9 @@ def relabel_order(ds: xr.Dataset, order: str | None) -> xr.Dataset:
         return ds
     if str(order) != "selected":
         raise ArtefactError(f"--order {order}: only 'selected' may reuse the chunks of order {run_order}")
-    orders = (int(ds.attrs["tvms_order"]), int(ds.attrs["lte_order"]))
-    if orders != (int(run_order), int(run_order)):
+    orders = (int(ds.attrs["tvms_order"]), int(ds.attrs["te_order"]))
+    n_te = 0 if ds.attrs["te_excitation"] == "none" else int(run_order)
+    if orders != (int(run_order), n_te):
         raise ArtefactError(f"--order selected reusing order {run_order}: the chunks have k/e orders "
                             f"{orders}")
     ds = ds.copy()

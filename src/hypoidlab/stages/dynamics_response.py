@@ -115,7 +115,7 @@ def run(args):
         "mesh_order": variable(a["orders"], (f,), "1", "frequency over the mesh frequency"),
         st: variable(np.array(STATE_NAMES), (st,), "1", "dimensionless state component"),
     }
-    attrs = common_attrs(model, dm, orders_used, args.load, order)
+    attrs = common_attrs(model, dm, orders_used, args.load, order, params["te_excitation"])
     attrs["length_scale"] = dm.length_scale
     ds = xr.Dataset(data, coords=coords, attrs=attrs)
     write_artefact(ds, args.out, title=f"dynamic responses at {args.load:g} N m, Fourier order {order}",

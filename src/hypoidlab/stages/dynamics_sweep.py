@@ -16,7 +16,14 @@ import xarray as xr
 from ..config import ConfigError
 from ..dynamics import sweep as sw
 from ..dynamics.integrator import STATUS_NAMES
-from ..dynamics.model import STATE_NAMES, build_model, model_attrs, nondimensionalise, resolve_order
+from ..dynamics.model import (
+    STATE_NAMES,
+    TE_SOURCES,
+    build_model,
+    model_attrs,
+    nondimensionalise,
+    resolve_order,
+)
 from ..io import read_artefact, variable, write_artefact
 from ..meshing import KIND, validate_meshing
 from ._common import Progress, add_params_argument, stage_params
@@ -66,7 +73,7 @@ def parse_order(text: str):
     return n
 
 
-def alias_order(fourier_path, load: float, orders) -> str:
+def alias_order(fourier_path, load: float, orders, te_excitation: str = "loaded") -> str:
     """The integer order among ``orders`` that "selected" resolves to at ``load``, else "selected".
 
     "selected" resolves separately for the stiffness and the TE series (the ``*_selected_order``
@@ -81,7 +88,8 @@ def alias_order(fourier_path, load: float, orders) -> str:
                           f"{', '.join(f'{v:g}' for v in loads)} N m)")
     fi = int(hit[0])
     nk = int(four["tvms_selected_order"].values[fi])
-    ne = int(four["lte_selected_order"].values[fi])
+    te = TE_SOURCES[te_excitation]
+    ne = int(four[f"{te}_selected_order"].values[fi]) if te else nk
     ints = {int(o) for o in orders if str(o) != "selected"}
     return str(nk) if nk == ne and nk in ints else "selected"
 
@@ -102,14 +110,15 @@ def load_model(params: dict, meshing_path: str, fourier_path: str, load: float, 
     model = build_model(mesh, four, load, order, params)
     dm = nondimensionalise(model, params["length_scale"]).with_values(phase=params["phase"])
     fi = int(np.flatnonzero(np.isclose(four["load"].values, load, rtol=1e-9, atol=1e-9))[0])
-    orders = (resolve_order(four, "tvms", fi, order), resolve_order(four, "lte", fi, order))
+    te = TE_SOURCES[params["te_excitation"]]
+    orders = (resolve_order(four, "tvms", fi, order), resolve_order(four, te, fi, order) if te else 0)
     return model, dm, orders
 
 
-def common_attrs(model, dm, orders, load, order) -> dict:
+def common_attrs(model, dm, orders, load, order, te_excitation: str) -> dict:
     attrs = model_attrs(model, dm)
     attrs.update(load=float(load), fourier_order=str(order), tvms_order=int(orders[0]),
-                 lte_order=int(orders[1]),
+                 te_order=int(orders[1]), te_excitation=te_excitation,
                  status_codes=" ".join(f"{k}={v.replace(' ', '_')}" for k, v in STATUS_NAMES.items()),
                  time_scale="tau = omega_n t", length_scale_definition="lengths in units of b_c",
                  lle_unit="per unit dimensionless time tau")
@@ -154,7 +163,7 @@ def run(args):
     spec = params["sweeps"][args.sweep]
     settings = settings_of(params)
     model, dm, orders = load_model(params, args.meshing, args.fourier, args.load, order)
-    attrs = common_attrs(model, dm, orders, args.load, order)
+    attrs = common_attrs(model, dm, orders, args.load, order, params["te_excitation"])
     attrs.update(sweep=args.sweep, chunk=int(args.chunk), chunks=int(spec["chunks"]))
     state = variable(np.array(STATE_NAMES), ("state",), "1", "dimensionless state component")
     sample = variable(np.arange(settings["sampled"], dtype=np.int32), ("sample",), "1",

@@ -25,6 +25,7 @@ from ._common import add_params_argument, stage_params
 QUANTITIES = {
     "tvms": ("N m-1", "time-varying mesh stiffness", "N/m", 1.0, "k"),
     "lte": ("rad", "loaded transmission error of the gear", "urad", 1e6, "e"),
+    "ute": ("rad", "unloaded transmission error of the gear", "urad", 1e6, "u"),
 }
 
 #: largest accepted |least squares − DFT| coefficient difference relative to max |data|
@@ -90,7 +91,7 @@ def build_dataset(mesh: xr.Dataset, params: dict) -> xr.Dataset:
     lo, lh = ("load", "order"), ("load", "order", "harmonic")
     data = {}
     for q, (units, long_name, *_rest) in QUANTITIES.items():
-        r = fit_quantity(phase, mesh[q].values, params)
+        r = fit_quantity(phase, mesh[q].broadcast_like(mesh["lte"]).values, params)  # ute: per load
         data[f"{q}_mean"] = variable(r["mean"], lo, units, f"{long_name}: mean term of the series")
         data[f"{q}_cos"] = variable(r["cos"], lh, units, f"{long_name}: cosine coefficient of harmonic i "
                                     "(zero for i > order)")
