@@ -736,9 +736,12 @@ def closure_field(s: np.ndarray, h: np.ndarray) -> np.ndarray:
 
 def _closure_of(q: np.ndarray):
     """(closure, node) of a 2-D field q = s/h: its node minimum lowered to the vertex of
-    the parabola through it and its neighbours along each grid direction (exact for the locally
-    quadratic gap of two touching convex flanks), so the rigid position does not depend on where
-    the contact line falls between nodes. (inf, None) when no node can touch."""
+    the parabola through it and its neighbours along each grid direction, so the rigid position
+    does not depend on where the contact line falls between nodes. Exact for a quadratic gap
+    without a u–v cross term; for the inclined contact ellipse of a hypoid flank it is an
+    estimate (to a fraction of an arcsecond on the study grids) that the callers refine: the LTCA
+    on its sub-sampled contact cells (:meth:`PairGeometry.refine_cells`), the gap-field TCA by a
+    continuous minimisation. (inf, None) when no node can touch."""
     k = int(np.argmin(q))
     iu, iv = np.unravel_index(k, q.shape)
     q0 = q[iu, iv]
