@@ -481,8 +481,8 @@ class RollResult:
         ced = λ_g θ, k_t = (dT/dθ)/λ_g², dT/dθ = h_Fᵀ C_FF⁻¹ h_F the exact derivative of the QP at its
         loaded cell set (the load-approach curve of the cell model is piecewise linear between the
         loads where cells join). λ_g is taken constant: it moves by |d ln λ_g / d ln T| ≤ 1e-3 in the
-        hypoid study. Differences across the study's loads (30, 100, 250 … N m) missed it by −26 …
-        +34 % at 30 N m, where the curve bends most."""
+        hypoid study. Differences across the study's loads (30, 100, 250 … N m) miss it by up to a
+        third at 30 N m, where the curve bends most (docs/ltca.md)."""
         return self.angular_stiffness / self.lambda_gear**2
 
     def contact_ratio(self, threshold: float = LOADED_SHARE) -> np.ndarray:
