@@ -25,7 +25,8 @@ for section, name in [(("spur", "geometry"), "spur_geometry"), (("spur", "fe"), 
     for key in section[:-1]:
         parent = parent[key]
     try:
-        parent[section[-1]] = validate_section(parent[section[-1]], name, where=f"config {'.'.join(section)}")
+        parent[section[-1]] = validate_section(parent[section[-1]], name,
+                                               where=f"config {'.'.join(section)}")
     except ConfigError as exc:
         raise WorkflowError(str(exc)) from None
 

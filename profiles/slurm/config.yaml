@@ -23,10 +23,10 @@ set-resources:
   spur_compliance_refined:
     mem_mb: 12000
     runtime: 60
-  hypoid_compliance:      # base FE sectors: peak 2.6 GB (gear, with the ring correction)
+  hypoid_compliance:      # base FE sectors: peak 2.2 GB (gear, with the ring correction)
     mem_mb: 4000
     runtime: 30
-  hypoid_compliance_refined:  # 1.5x refined FE: peak 6.5 GB pinion, 7.0 GB gear
+  hypoid_compliance_refined:  # 1.5x refined FE: peak 6.2 GB pinion, 6.5 GB gear
     mem_mb: 9000
     runtime: 60
   hypoid_ltca:            # 1.2 GB at contact_refinement 1, 2.8 GB at 2

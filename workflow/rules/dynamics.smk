@@ -1,7 +1,7 @@
 # 8-DOF nonlinear dynamics: sweep chunks -> gathered sweeps (classified), responses at chosen
 # omega_h, and the figure notebook 04_dynamics. The meshing source is config fourier.meshing
-# (hypoid | spur; the sweeps that list loads of one source need others for the other); the loads of that source are
-# config dynamics.loads[<source>].
+# (hypoid | spur; sweeps that list loads of one source need loads of the other when it changes);
+# the loads of that source are config dynamics.loads[<source>].
 # The "selected" Fourier order: when the Fourier stage selects, at a load, an order n (for both k
 # and e) that is also an integer order of the same sweep, the selected sweep is the order-n sweep;
 # its chunks are not integrated twice: the gather of O{selected} reads the O{n} chunks and records
