@@ -276,3 +276,33 @@ def test_pinion_edge_radius_too_large_is_reported(truck):
     # an edge ball larger than the whole tooth does not fit between the blade line and the top cone
     with pytest.raises(ConfigError, match=r"machine_settings\.pinion\.edge_radius"):
         M.pinion_fillet_generator(truck, p, "drive", 0.05)
+
+
+def test_surfaces_stage_grids_reach_the_clearance_line(truck):
+    """The surfaces stage starts the pinion grid on its lower boundary, the clearance line the gear
+    tip reaches (no strip of the working flank left out), and the gear grid ``root_margin`` above
+    its fillet junction."""
+    from hypoidlab.stages.surfaces import build_surfaces
+
+    pair = truck
+    clearance = pair.pinion.h_fm - pair.gear.h_am
+    gens = {}
+    for side in M.SIDES:
+        g = M.formate_gear_generator(pair, side, edge_radius=0.3e-3)
+        conj = M.conjugate_pinion_generator(pair, g, side)
+        gens.update({(side, "gear"): g, (side, "pinion_conjugate"): conj,
+                     (side, "pinion"): M.mismatch_cutter(conj, 2e-3, a_p=-1.0)})
+    params = {"gear_grid": {"nu": 9, "nv": 11}, "pinion_grid": {"nu": 9, "nv": 11}, "root_margin": 0.03,
+              "pinion_top_fraction": 0.97}
+    grids, _ = build_surfaces(pair, gens, params)
+    for side in M.SIDES:
+        gp, info = grids[("pinion", side)]
+        assert info["root_lift"] == clearance
+        wk = info["width_factor"]
+        z, R, _, _, h_low, _ = S.projected_nodes(pair.pinion, 9, 11, u0=0.0, u1=info["u_top"],
+                                                 root_lift=clearance,
+                                                 width=(wk * pair.pinion.b_toe, wk * pair.pinion.b_heel))
+        row0 = np.stack([gp.position[0, :, 2], np.hypot(gp.position[0, :, 0], gp.position[0, :, 1])], -1)
+        assert np.allclose(row0, np.stack([z[0], R[0]], -1), atol=1e-10)
+        assert np.allclose(info["h_low"], h_low, atol=1e-12)
+        assert grids[("gear", side)][0].u[0] == pytest.approx(0.03)
