@@ -361,6 +361,15 @@ def resolve_order(fourier_ds: xr.Dataset, quantity: str, load_index: int, order)
 TE_SOURCES = {"loaded": "lte", "unloaded": "ute", "none": None}
 
 
+def series_orders(fourier_ds: xr.Dataset, load: float, order, te_excitation: str) -> tuple[int, int]:
+    """(stiffness, TE) series orders of the model at gear torque ``load``: ``order`` resolved per
+    series (:func:`resolve_order`), the TE order 0 without TE excitation."""
+    fi = _load_index(fourier_ds["load"].values, load, "Fourier artefact")
+    te = TE_SOURCES[te_excitation]
+    return (resolve_order(fourier_ds, "tvms", fi, order),
+            resolve_order(fourier_ds, te, fi, order) if te else 0)
+
+
 def build_model(meshing: xr.Dataset, fourier_ds: xr.Dataset, load: float, order, params: dict
                 ) -> GearPairModel:
     """The dimensional model at gear torque ``load`` (N m) with Fourier ``order`` (int or "selected").
@@ -395,8 +404,7 @@ def build_model(meshing: xr.Dataset, fourier_ds: xr.Dataset, load: float, order,
     kg, cg = bearing_matrices(meshing.attrs["gear_axis"], mg, br["gear_radial"], br["gear_axial"],
                               br["damping_ratio"])
     te = TE_SOURCES[params["te_excitation"]]
-    nk = resolve_order(fourier_ds, "tvms", fi, order)
-    ne = resolve_order(fourier_ds, te, fi, order) if te else 0
+    nk, ne = series_orders(fourier_ds, load, order, params["te_excitation"])
     if nk == 0:
         km = float(meshing["tvms"].values[li].mean())
         kcos = ksin = np.zeros(0)

@@ -22,7 +22,7 @@ from ..dynamics.model import (
     build_model,
     model_attrs,
     nondimensionalise,
-    resolve_order,
+    series_orders,
 )
 from ..io import read_artefact, variable, write_artefact
 from ..meshing import KIND, validate_meshing
@@ -109,10 +109,7 @@ def load_model(params: dict, meshing_path: str, fourier_path: str, load: float, 
     four = read_artefact(fourier_path, kind="fourier")
     model = build_model(mesh, four, load, order, params)
     dm = nondimensionalise(model, params["length_scale"]).with_values(phase=params["phase"])
-    fi = int(np.flatnonzero(np.isclose(four["load"].values, load, rtol=1e-9, atol=1e-9))[0])
-    te = TE_SOURCES[params["te_excitation"]]
-    orders = (resolve_order(four, "tvms", fi, order), resolve_order(four, te, fi, order) if te else 0)
-    return model, dm, orders
+    return model, dm, series_orders(four, load, order, params["te_excitation"])
 
 
 def common_attrs(model, dm, orders, load, order, te_excitation: str) -> dict:

@@ -91,7 +91,8 @@ def build_dataset(mesh: xr.Dataset, params: dict) -> xr.Dataset:
     lo, lh = ("load", "order"), ("load", "order", "harmonic")
     data = {}
     for q, (units, long_name, *_rest) in QUANTITIES.items():
-        r = fit_quantity(phase, mesh[q].broadcast_like(mesh["lte"]).values, params)  # ute: per load
+        # (load, roll); ute has no load dimension: the same series at every load
+        r = fit_quantity(phase, mesh[q].broadcast_like(mesh["lte"]).values, params)
         data[f"{q}_mean"] = variable(r["mean"], lo, units, f"{long_name}: mean term of the series")
         data[f"{q}_cos"] = variable(r["cos"], lh, units, f"{long_name}: cosine coefficient of harmonic i "
                                     "(zero for i > order)")
