@@ -77,6 +77,32 @@ def test_quick_study_produces_every_stage(study):
         assert 0 < float(ds["fillet_deviation_loaded"].max()) < 1e-3, member
 
 
+
+def test_dynamics_notebook_standalone_finds_what_the_workflow_passed(study, monkeypatch):
+    """Run standalone, 04_dynamics discovers its inputs from the gathered artefacts: the same
+    loads, orders, files and figure names as the parameters the workflow injected."""
+    import json
+
+    from hypoidlab.plotting import dynamics as pd
+
+    work, _ = study
+    monkeypatch.chdir(work)
+    nb = json.loads((Path(QUICK_RESULTS) / "notebooks" / "04_dynamics.ipynb").read_text())
+    injected = next(c for c in nb["cells"] if "injected-parameters" in c["metadata"].get("tags", []))
+    passed = {}
+    exec("".join(injected["source"]), {}, passed)
+    found = pd.study_inputs(Path(QUICK_RESULTS) / "dynamics")
+    assert set(found) <= set(passed)
+    for key, value in found.items():
+        assert value == passed[key], key
+    stray = Path(QUICK_RESULTS) / "dynamics" / "response_L1e+09_O3.nc"  # another order: ambiguous
+    stray.write_bytes(b"")
+    try:
+        with pytest.raises(FileNotFoundError, match="one Fourier order"):
+            pd.study_inputs(stray.parent)
+    finally:
+        stray.unlink()
+
 def test_second_run_does_nothing(study):
     work, _ = study
     t0 = time.perf_counter()

@@ -5,16 +5,62 @@ all quantities are dimensionless (x_n = δ/b_c, τ = ω_n t, frequencies in mesh
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import matplotlib.pyplot as plt
 import numpy as np
+import xarray as xr
 from matplotlib.colors import BoundaryNorm, ListedColormap
 
+from .names import dynamics_figure_names
 from .style import COLOURS, DOUBLE_COLUMN
 
 PASS_STYLE = {"up": (COLOURS[0], "up (state carried)"), "down": (COLOURS[1], "down (state carried)"),
               "fresh": (COLOURS[2], "fresh initial condition")}
 CLASS_COLOURS = ("#009E73", "#56B4E9", "#D55E00", "#000000")  # periodic, quasi-periodic, chaotic, unbounded
 CLASS_NAMES = ("periodic", "quasi-periodic", "chaotic", "unbounded")
+
+
+#: line style per Fourier order of the LLE figure (colour: the load)
+ORDER_STYLES = ("-", "--", ":", "-.")
+SWEEPS = ("omega", "damping", "backlash", "regime")
+
+
+def _order_key(order: str):
+    return (1, 0) if order == "selected" else (0, int(order))
+
+
+def study_inputs(directory) -> dict:
+    """The notebook parameters the workflow passes, found from the gathered artefacts in
+    ``directory`` (``results/dynamics``): for running the notebook standalone. Files are
+    ``{sweep}_L{load}_O{order}.nc`` and ``response_L{load}_O{order}.nc``; the responses must be of
+    one Fourier order (else: which were found). Loads ascending, orders ascending, ``selected`` last."""
+    directory = Path(directory)
+    pattern = re.compile(r"(?P<kind>[a-z]+)_L(?P<load>[0-9.e+]+)_O(?P<order>[0-9]+|selected)\.nc")
+    found = {kind: {} for kind in (*SWEEPS, "response")}
+    for path in directory.glob("*.nc"):
+        m = pattern.fullmatch(path.name)
+        if m and m["kind"] in found:
+            found[m["kind"]][(m["load"], m["order"])] = str(path)
+    orders = {order for _, order in found["response"]}
+    if len(orders) != 1:
+        raise FileNotFoundError(f"{directory}: expected the responses of one Fourier order "
+                                f"(response_L<load>_O<order>.nc), found orders {sorted(orders) or 'none'}")
+    loads = sorted({load for load, _ in found["response"]}, key=float)
+    responses = {load: found["response"][(load, *orders)] for load in loads}
+
+    def keyed(files: dict) -> dict:
+        ranked = sorted(files, key=lambda lo: (float(lo[0]), _order_key(lo[1])))
+        return {f"{load}|{order}": files[(load, order)] for load, order in ranked}
+
+    omega_orders = sorted({order for _, order in found["omega"]}, key=_order_key)
+    with xr.open_dataset(responses[loads[0]]) as ds:
+        omega_h = ds["omega_h"].values.tolist()
+    return {"loads": loads, "omega_orders": omega_orders, "omega_sweeps": keyed(found["omega"]),
+            "damping_sweeps": keyed(found["damping"]), "backlash_sweeps": keyed(found["backlash"]),
+            "regime_maps": keyed(found["regime"]), "responses": responses,
+            "figures": dynamics_figure_names(omega_h, omega_orders)}
 
 
 def _load_label(ds) -> str:
@@ -39,7 +85,12 @@ def response_figure(responses: list, omega_h: float):
         n = np.asarray(ds.attrs["line_of_action"])
         ps = (s[:, 0:3] - s[:, 3:6]) @ n + s[:, 6]
         pv = (s[:, 7:10] - s[:, 10:13]) @ n + s[:, 13]
+        # on the phase portrait's axes, the orbit in grey behind: a periodic response is a few
+        # points, not a cloud of round-off magnified by automatic limits
+        row[2].plot(xn, rate, lw=0.3, color="0.8")
         row[2].plot(ps, pv, ".", ms=2.5, color=COLOURS[2])
+        row[2].set_xlim(row[1].get_xlim())
+        row[2].set_ylim(row[1].get_ylim())
         row[2].set_xlabel(r"$x_n$")
         row[2].set_ylabel(r"$\dot x_n$")
         row[0].set_title(f"{_load_label(ds)}, $\\omega_h$ = {ds['omega_h'].values[i]:.2f}", loc="left")
@@ -80,7 +131,9 @@ def bifurcation_figure(sweeps: list, xlabel: str, xscale: float = 1.0, passes=("
                     rasterized=True)
             ax.plot([], [], ".", color=colour, label=label)
         ax.set_ylabel(r"$x_n$")
-        ax.set_title(f"{_load_label(ds)}, Fourier order {ds.attrs['fourier_order']} "
+        fixed = float(ds.attrs.get("fixed_omega_h", np.nan))
+        at = f", $\\omega_h$ = {fixed:.2f}" if np.isfinite(fixed) else ""
+        ax.set_title(f"{_load_label(ds)}{at}, Fourier order {ds.attrs['fourier_order']} "
                      f"(k: {ds.attrs['tvms_order']}, e: {ds.attrs['te_order']})", loc="left")
         ax.legend(frameon=False, ncol=3, markerscale=2)
     axes[-1, 0].set_xlabel(xlabel)
@@ -88,11 +141,16 @@ def bifurcation_figure(sweeps: list, xlabel: str, xscale: float = 1.0, passes=("
 
 
 def lle_figure(sweeps: list):
-    """Largest Lyapunov exponent of the up pass vs ω_h, one line per sweep."""
+    """Largest Lyapunov exponent of the up pass vs ω_h, one line per sweep: colour by load, line
+    style by Fourier order."""
     fig, ax = plt.subplots(figsize=(DOUBLE_COLUMN, 2.4))
-    for c, ds in enumerate(sweeps):
+    loads = sorted({float(ds.attrs["load"]) for ds in sweeps})
+    orders = sorted({str(ds.attrs["fourier_order"]) for ds in sweeps}, key=_order_key)
+    for ds in sweeps:
         k = list(ds["pass"].values).index("up")
-        ax.plot(ds["value"].values, ds["lle"].values[k], lw=0.7, color=COLOURS[c % len(COLOURS)],
+        colour = COLOURS[loads.index(float(ds.attrs["load"])) % len(COLOURS)]
+        style = ORDER_STYLES[orders.index(str(ds.attrs["fourier_order"])) % len(ORDER_STYLES)]
+        ax.plot(ds["value"].values, ds["lle"].values[k], lw=0.7, color=colour, ls=style,
                 label=f"{_load_label(ds)}, order {ds.attrs['fourier_order']}")
     ax.axhline(0.0, color="0.5", lw=0.5)
     ax.set_xlabel(r"$\omega_h$")

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.patches import Ellipse
 
 from .style import DOUBLE_COLUMN, SINGLE_COLUMN, TO_ARCSEC, TO_MICROMETRE, TO_MILLIMETRE
 
@@ -94,7 +95,9 @@ def _plane_direction(tca, side, dzR):
 
 
 def pattern(tca, surf, side: str = "drive"):
-    """Contact path and ellipses (6.32 µm) on the gear's projected tooth plane (L, h)."""
+    """Contact path and ellipses (6.32 µm) on the gear's projected tooth plane (L, h): each ellipse
+    drawn to scale (semi-axes a, b) about its path point, the major axis along its projected
+    direction."""
     fig, ax = plt.subplots(figsize=(SINGLE_COLUMN * 1.3, SINGLE_COLUMN * 0.8))
     L, h = _boundary(surf, "gear", side)
     ax.plot(L, h, "k-", lw=0.8, label="flank boundary")
@@ -117,9 +120,8 @@ def pattern(tca, surf, side: str = "drive"):
         rad = np.hypot(x, y)
         dzR = np.array([d[2], (x * d[0] + y * d[1]) / rad])
         e = _plane_direction(tca, side, dzR)
-        half = a[i] * TO_MILLIMETRE
-        ax.plot([gL[i] - half * e[0], gL[i] + half * e[0]], [gh[i] - half * e[1], gh[i] + half * e[1]],
-                color="tab:blue", lw=max(0.5, b[i] * TO_MILLIMETRE * 4), alpha=0.6)
+        ax.add_patch(Ellipse((gL[i], gh[i]), 2 * a[i] * TO_MILLIMETRE, 2 * b[i] * TO_MILLIMETRE,
+                             angle=np.degrees(np.arctan2(e[1], e[0])), fc="tab:blue", ec="none", alpha=0.35))
     ax.set_aspect("equal")
     ax.set_xlabel("L along the pitch generatrix (mm), toe → heel")
     ax.set_ylabel("h toward the tip (mm)")

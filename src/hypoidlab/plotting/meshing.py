@@ -73,8 +73,10 @@ def pattern_points(ds, il: int):
     return pl[m][:, 0] * TO_MILLIMETRE, pl[m][:, 1] * TO_MILLIMETRE, p[m] * TO_MPA
 
 
-def plot_pattern(ds, load, ax=None, colorbar: bool = True):
-    """Contact pattern (union over the mesh cycle) on the gear's projected tooth plane."""
+def plot_pattern(ds, load, ax=None, colorbar: bool = True, vmax: float | None = None):
+    """Contact pattern (union over the mesh cycle) on the gear's projected tooth plane, coloured by
+    the largest pressure of each point over the cycle (0 … ``vmax`` MPa, default the load's own
+    maximum), with the unloaded TCA path."""
     il = _load_index(ds, load)
     fig = None
     if ax is None:
@@ -82,7 +84,7 @@ def plot_pattern(ds, load, ax=None, colorbar: bool = True):
     _boundary(ax, ds)
     L, h, p = pattern_points(ds, il)
     order = np.argsort(p)
-    sc = ax.scatter(L[order], h[order], c=p[order], s=6, cmap="inferno_r", vmin=0, linewidths=0)
+    sc = ax.scatter(L[order], h[order], c=p[order], s=6, cmap="inferno_r", vmin=0, vmax=vmax, linewidths=0)
     if "tca_path" in ds:
         path = ds["tca_path"].values * TO_MILLIMETRE
         ax.plot(path[:, 0], path[:, 1], color=COLOURS[1], lw=0.8, label="TCA path")
@@ -94,16 +96,20 @@ def plot_pattern(ds, load, ax=None, colorbar: bool = True):
 
 
 def plot_patterns(ds, loads=None, ncols: int = 3):
-    """Contact patterns over the loads (the paper's Fig. 8c)."""
+    """Contact patterns over the loads (the paper's Fig. 8c), on one pressure scale."""
     loads = ds["load"].values if loads is None else np.asarray(loads)
     n = len(loads)
     nrows = int(np.ceil(n / ncols))
+    vmax = max(float(np.max(pattern_points(ds, _load_index(ds, T))[2], initial=0.0)) for T in loads)
     fig, axes = plt.subplots(nrows, ncols, figsize=(DOUBLE_COLUMN, 1.7 * nrows), squeeze=False)
     for ax, T in zip(axes.flat, loads):
-        plot_pattern(ds, T, ax=ax, colorbar=False)
+        plot_pattern(ds, T, ax=ax, colorbar=False, vmax=vmax)
         ax.set_xlabel("L, toe → heel (mm)")
     for ax in axes.flat[n:]:
         ax.set_visible(False)
+    if vmax > 0:
+        scale = plt.cm.ScalarMappable(plt.Normalize(0.0, vmax), "inferno_r")
+        fig.colorbar(scale, ax=axes, label="largest pressure over the cycle (MPa)", shrink=0.6)
     return fig
 
 
@@ -124,7 +130,7 @@ def plot_emp(ds, load):
     o, E = meshing_frame(ds, il)
     q = (ds["emp"].values[il] - o) @ E.T * TO_MILLIMETRE
     fig, axes = plt.subplots(1, 2, figsize=(DOUBLE_COLUMN, 2.6))
-    views = ("view 1: tangent plane", "view 2: along the gear axis")
+    views = ("view 1: along the line of action e3", "view 2: along e2 (plane of e3 and the gear axis)")
     for ax, (i, j), lab in zip(axes, ((0, 1), (0, 2)), views):
         ax.plot(np.r_[q[:, i], q[0, i]], np.r_[q[:, j], q[0, j]], "-o", ms=2, lw=0.8, color=COLOURS[1])
         ax.set_xlabel(f"e{i + 1} (mm)")

@@ -106,3 +106,14 @@ def save_figure(fig, name: str, figdir: str | os.PathLike, formats=FIGURE_FORMAT
         fig.savefig(path, format=fmt, metadata=metadata)
         paths.append(path)
     return paths
+
+
+def notebook_path(path: str | os.PathLike) -> Path:
+    """An artefact or figure path of a notebook parameter, which is relative to the repository
+    root (the workflow's working directory). Opened in Jupyter from ``notebooks/``, where that
+    path does not resolve, the same path one level up is used."""
+    p = Path(path)
+    if p.is_absolute() or p.exists() or p.parent.exists():
+        return p
+    up = Path("..") / p
+    return up if up.exists() or up.parent.exists() else p
