@@ -30,6 +30,7 @@ import numpy as np
 from hypoidlab.dynamics import integrator as I
 from hypoidlab.dynamics import model as M
 from hypoidlab.dynamics import sweep as S
+from hypoidlab.dynamics.sweep_grid import chunk_bounds, sweep_values
 
 SETTINGS = dict(transient=500, sampled=200, rtol=1e-8, atol=1e-10, lle=True, lle_d0=1e-6, lle_settle=50,
                 y_max=1e6, max_steps_per_period=200000, initial_offset=[0.0] * 14, linear_map=True)
@@ -72,8 +73,8 @@ def trajectory(periods: int, rtol: float, atol: float) -> dict:
 
 
 def sweep_time(points: int, chunks: int = 8, linear_map: bool = True) -> dict:
-    values = S.sweep_values(0.05, 2.0, points)
-    halves = [values[i0:i1] for i0, i1 in S.chunk_bounds(points, min(chunks, points))]
+    values = sweep_values(0.05, 2.0, points)
+    halves = [values[i0:i1] for i0, i1 in chunk_bounds(points, min(chunks, points))]
     _half((values[:1], dict(SETTINGS, transient=1, sampled=1)))  # compile cache warm
     t0 = time.perf_counter()
     settings = dict(SETTINGS, linear_map=linear_map)

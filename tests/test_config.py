@@ -60,3 +60,18 @@ def test_params_file_reads_exponents_without_a_dot(tmp_path):
         data = parse_params(f"@{tmp_path / name}")
         assert data["rtol"] == 1e-08 and isinstance(data["n"], int) and data["name"] == "1e5x"
     assert load_yaml(tmp_path / "p.yaml")["atol"] == -2500.0
+
+
+def test_non_finite_numbers_named(schema_dir):
+    """JSON Schema ranges cannot reject NaN (every comparison is false): refused by name."""
+    with pytest.raises(ConfigError, match=r"key 'alpha': nan is not a finite number"):
+        validate({"module": 3.0, "alpha": float("nan")}, "demo")
+    with pytest.raises(ConfigError, match=r"key 'module': inf is not a finite number"):
+        validate({"module": float("inf")}, "demo")
+
+
+def test_malformed_yaml_named(tmp_path):
+    f = tmp_path / "case.yaml"
+    f.write_text("module: [3.0\nteeth: 5\n")
+    with pytest.raises(ConfigError, match=r"case.yaml: not valid YAML"):
+        parse_params(f"@{f}")

@@ -75,7 +75,7 @@ def _model_args(art, load="300", order="2"):
     return ["--params", p, "--meshing", m, "--fourier", f, "--load", load, "--order", order]
 
 
-def test_sweep_chunks_gather_and_classify(artefacts):
+def test_sweep_chunks_gather_and_classify(artefacts, capsys):
     d = artefacts[0]
     outs = []
     for c in (0, 1):
@@ -103,6 +103,16 @@ def test_sweep_chunks_gather_and_classify(artefacts):
     assert ds.attrs["tvms_order"] == 2
     np.testing.assert_allclose(ds.attrs["k_cos_relative"], [0.1, 0.0], atol=1e-12)
     np.testing.assert_allclose(ds.attrs["k_sin_relative"], [0.0, 0.03], atol=1e-12)
+    # a chunk run with other settings (another mesh damping ratio) is not joined to these
+    other = dict(json.loads(artefacts[3]), zeta=0.1)
+    odd = str(d / "omega_c1_zeta0.1.nc")
+    assert main(["dynamics-sweep", *_model_args(artefacts), "--sweep", "omega", "--chunk", "1",
+                 "--params", json.dumps(other), "--out", odd]) == 0
+    capsys.readouterr()
+    assert main(["dynamics-gather", "--params", artefacts[3], "--chunks", outs[0], odd,
+                 "--out", str(d / "mixed.nc")]) == 2
+    assert "chunks of different hypoidlab_config_sha256" in capsys.readouterr().err
+    assert not (d / "mixed.nc").exists()
 
 
 def test_regime_map_and_response(artefacts):

@@ -267,12 +267,12 @@ def test_stage_writes_complete_artefact(tmp_path):
                                                                 "xyz"), "m", "root fillet point")
     surf.attrs.update(pinion_drive_fillet_status="generated",
                       pinion_coast_fillet_status="not generated: test of the fallback")
-    write_artefact(surf, tmp_path / "surfaces.nc", title="synthetic", stage="test")
+    write_artefact(surf, tmp_path / "surfaces.nc", title="synthetic", stage="test", kind="hypoid-surfaces")
     _, R_toe, _ = sb.zr(0.0, -0.5 * sb.b)
     blank = xr.Dataset({k: variable(v, (), u, k) for k, (v, u) in {
         "z1": (sb.z, "1"), "z2": (40, "1"), "m_mn": (0.004, "m"), "youngs_modulus": (E, "Pa"),
         "poisson_ratio": (NU, "1"), "dfi1": (2 * R_toe, "m"), "dfi2": (0.3, "m"), "de2": (0.4, "m")}.items()})
-    write_artefact(blank, tmp_path / "blank.nc", title="synthetic", stage="test")
+    write_artefact(blank, tmp_path / "blank.nc", title="synthetic", stage="test", kind="hypoid-blank")
     params = ('{"n_teeth": 5, "max_offset": 1, '
               '"mesh": {"thickness": 1, "height": 3, "space": 1, "rim": 1, "face": 2}, '
               '"fillet_max_slope": 70, "quadrature_order": 4}')
@@ -316,7 +316,8 @@ def test_stage_writes_complete_artefact(tmp_path):
     tvms = 7e8 * (1 + 0.1 * np.cos(2 * np.pi * roll))
     for name, f in (("base", 1.0), ("refined", 0.98), ("far", 0.95)):
         xr.Dataset({"tvms": (("load", "roll"), np.stack([0.5 * tvms, f * tvms]), {"units": "N m-1"})},
-                   coords={"load": [1000.0, 2000.0], "roll": roll}).to_netcdf(tmp_path / f"m_{name}.nc")
+                   coords={"load": [1000.0, 2000.0], "roll": roll},
+                   attrs={"hypoidlab_kind": "meshing"}).to_netcdf(tmp_path / f"m_{name}.nc")
     ver = ["hypoid-verify", "--params", '{"load": 2000}', "--compliance-pinion", str(out),
            "--compliance-pinion-refined", str(out), "--compliance-gear", str(out_c),
            "--compliance-gear-refined", str(out_c), "--meshing", str(tmp_path / "m_base.nc")]

@@ -106,3 +106,19 @@ def test_git_commit_names_the_project_checkout_only(tmp_path):
     with open(project / "src" / "hypoidlab" / "io.py", "a") as fh:
         fh.write("\n# edited\n")
     assert recorded(project) == head + "-dirty"
+
+
+@pytest.mark.parametrize("content", [b"", b"not a netCDF file", b"\x89HDF\r\n\x1a\n"])
+def test_corrupt_artefact_named(tmp_path, content):
+    path = tmp_path / "broken.nc"
+    path.write_bytes(content)
+    with pytest.raises(ArtefactError, match=r"cannot read artefact .*broken.nc"):
+        read_artefact(path)
+
+
+def test_truncated_artefact_named(tmp_path):
+    path = write_artefact(_dataset(), tmp_path / "a.nc", title="t", stage="unit", config_section={},
+                          inputs=[], kind="demo")
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    with pytest.raises(ArtefactError, match="cannot read artefact"):
+        read_artefact(path)

@@ -56,3 +56,25 @@ def test_mesh_frequency_must_match_speed():
     attrs["mesh_frequency"] = 1.0
     with pytest.raises(ArtefactError, match="mesh_frequency"):
         build_meshing(loads, roll, data, attrs)
+
+
+@pytest.mark.parametrize("loads, why", [((1000.0, 500.0), "unsorted"), ((500.0, 500.0), "duplicated"),
+                                        ((-500.0, 1000.0), "negative"), ((np.nan, 1000.0), "not finite")])
+def test_load_coordinate_must_be_increasing_positive_torques(loads, why):
+    _, roll, data, attrs = synthetic()
+    with pytest.raises(ArtefactError, match="strictly increasing"):
+        build_meshing(loads, roll, data, attrs)
+
+
+def test_load_units_and_stiffness_sign_checked():
+    ds = build_meshing(*synthetic())
+    from hypoidlab.meshing import validate_meshing
+
+    wrong = ds.copy()
+    wrong["load"] = wrong["load"].assign_attrs(units="N")
+    with pytest.raises(ArtefactError, match="coordinate 'load' has units 'N'"):
+        validate_meshing(wrong)
+    wrong = ds.copy(deep=True)
+    wrong["tvms"][1, 3] = -1.0
+    with pytest.raises(ArtefactError, match="'tvms' must be > 0"):
+        validate_meshing(wrong)

@@ -6,11 +6,14 @@ description: >
   Snakefile validates every one of them.
 type: object
 required: [spur, hypoid, fourier, dynamics]
+additionalProperties: false
 properties:
   results:
     type: string
+    minLength: 1
+    pattern: "[^/]"
     default: results
-    description: folder of all outputs (relative to the working directory)
+    description: folder of all outputs (relative to the working directory; not empty, not the root)
   spur:
     type: object
     required: [case, geometry, fe, ltca, verify]

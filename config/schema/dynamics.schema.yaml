@@ -42,12 +42,14 @@ properties:
         type: array
         items: {type: number, exclusiveMinimum: 0}
         minItems: 1
+        uniqueItems: true
         default: [100, 200, 300]
         description: loads (N m) when fourier.meshing = spur
       hypoid:
         type: array
         items: {type: number, exclusiveMinimum: 0}
         minItems: 1
+        uniqueItems: true
         default: [500, 1000, 2000]
         description: loads (N m) when fourier.meshing = hypoid (Wang et al. 2024)
   backlash:

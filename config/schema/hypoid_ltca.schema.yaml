@@ -9,6 +9,7 @@ properties:
     minItems: 1
     maxItems: 64
     items: {type: number, exclusiveMinimum: 0, maximum: 100000}
+    uniqueItems: true
     default: [30, 100, 250, 500, 750, 1000, 1500, 2000, 3000, 4000, 5000, 6000]
     description: gear (output) torques of the load cases (N m); the smallest is the light-load pattern
   n_roll:

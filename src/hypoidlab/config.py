@@ -7,6 +7,7 @@ stage, so bad input stops before any work starts.
 from __future__ import annotations
 
 import json
+import math
 import re
 from collections.abc import Mapping
 from pathlib import Path
@@ -49,7 +50,10 @@ def load_yaml(path: str | Path) -> dict:
     if not path.is_file():
         raise ConfigError(f"config file not found: {path}")
     with path.open() as fh:
-        data = yaml.load(fh, Loader=_Loader)
+        try:
+            data = yaml.load(fh, Loader=_Loader)
+        except yaml.YAMLError as exc:
+            raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: expected a mapping at top level")
     return data
@@ -75,6 +79,18 @@ def _describe(error: jsonschema.ValidationError, where: str) -> str:
     return f"{where}: key '{key}': {error.message}{allowed}"
 
 
+def _non_finite(data, key: str = "") -> list[tuple[str, float]]:
+    """(key path, value) of every NaN or infinite number in ``data`` (JSON Schema ranges cannot
+    reject them: every comparison with NaN is false)."""
+    if isinstance(data, Mapping):
+        return [bad for k, v in data.items() for bad in _non_finite(v, f"{key}.{k}" if key else str(k))]
+    if isinstance(data, (list, tuple)):
+        return [bad for i, v in enumerate(data) for bad in _non_finite(v, f"{key}.{i}" if key else str(i))]
+    if isinstance(data, float) and not math.isfinite(data):
+        return [(key or "(top level)", data)]
+    return []
+
+
 def validate(data: Mapping, schema_name: str, where: str = "config") -> dict:
     """Validate ``data`` against ``config/schema/<schema_name>.schema.yaml``; fill defaults.
 
@@ -83,6 +99,10 @@ def validate(data: Mapping, schema_name: str, where: str = "config") -> dict:
     schema = load_yaml(schema_dir() / f"{schema_name}.schema.yaml")
     validator_cls = jsonschema.validators.validator_for(schema)
     validator = _with_defaults(validator_cls)(schema)
+    bad = _non_finite(data)
+    if bad:
+        raise ConfigError("invalid input\n  " + "\n  ".join(
+            f"{where}: key '{key}': {value!r} is not a finite number" for key, value in bad))
     data = json.loads(json.dumps(data))  # plain builtins, detached copy
     errors = sorted(validator.iter_errors(data), key=lambda e: list(e.absolute_path))
     if errors:

@@ -142,8 +142,11 @@ def read_artefact(path: str | os.PathLike, kind: str | None = None) -> xr.Datase
     path = Path(path)
     if not path.is_file():
         raise ArtefactError(f"artefact not found: {path}")
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        ds = ds.load()
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            ds = ds.load()
+    except (OSError, ValueError) as exc:  # truncated, empty or not netCDF at all
+        raise ArtefactError(f"cannot read artefact {path} (not a complete netCDF file?): {exc}") from exc
     if kind is not None and ds.attrs.get("hypoidlab_kind") != kind:
         raise ArtefactError(
             f"{path}: expected a '{kind}' artefact, found '{ds.attrs.get('hypoidlab_kind', '')}'"

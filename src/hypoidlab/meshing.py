@@ -62,8 +62,9 @@ def mesh_period(z_pinion: int) -> float:
 def validate_meshing(ds: xr.Dataset, source: str = "meshing artefact") -> xr.Dataset:
     """Check ``ds`` against the schema; raise :class:`ArtefactError` naming what is wrong.
 
-    Checks: required variables with their dims and units, attributes, the roll coordinate
-    uniform and spanning exactly one mesh cycle (end point excluded), finite values.
+    Checks: required variables with their dims and units, attributes, the coordinates' units,
+    loads positive and strictly increasing, the roll coordinate uniform and spanning exactly one
+    mesh cycle (end point excluded), finite values, a positive mesh stiffness and force.
     """
     problems = []
     for name, (dims, units, _) in VARIABLES.items():
@@ -79,10 +80,22 @@ def validate_meshing(ds: xr.Dataset, source: str = "meshing artefact") -> xr.Dat
     for name in ATTRS:
         if name not in ds.attrs:
             problems.append(f"missing global attribute '{name}'")
-    if "roll" not in ds.coords:
-        problems.append("missing coordinate 'roll'")
+    for name, (units, _) in COORDS.items():
+        if name not in ds.coords:
+            problems.append(f"missing coordinate '{name}'")
+        elif ds[name].attrs.get("units") != units:
+            problems.append(f"coordinate '{name}' has units '{ds[name].attrs.get('units')}', "
+                            f"expected '{units}'")
     if problems:
         raise ArtefactError(f"{source}: " + "; ".join(problems))
+    load = ds["load"].values
+    if load.size == 0 or not np.all(np.isfinite(load)) or np.any(load <= 0) or np.any(np.diff(load) <= 0):
+        raise ArtefactError(f"{source}: the load coordinate must hold finite gear torques > 0 in strictly "
+                            f"increasing order, got {load.tolist()} N m")
+    for name in ("tvms", "emf"):
+        if np.any(ds[name].values <= 0):
+            raise ArtefactError(f"{source}: '{name}' must be > 0 at every load and position "
+                                f"(smallest {float(ds[name].min()):.6g} {VARIABLES[name][1]})")
     roll = ds["roll"].values
     if roll.size < 8:
         raise ArtefactError(f"{source}: roll has {roll.size} positions, need >= 8 per mesh cycle")

@@ -8,6 +8,9 @@
 # same_run_as_order = n (an input function on the fourier checkpoint).
 # Each sweep runs for the loads of config dynamics.sweeps.<sweep>.loads (default: the dynamics
 # loads; the regime map: the lowest).
+from hypoidlab.dynamics.sweep_grid import check_sweeps
+from hypoidlab.plotting.names import dynamics_figure_names
+
 DYN = config["dynamics"]
 DYN_SOURCE = config["fourier"].get("meshing", "hypoid")
 DYN_MESHING = f"{R}/{DYN_SOURCE}/meshing.nc"
@@ -26,8 +29,12 @@ for _where, _orders in [*((f"sweeps.{s}.orders", v["orders"]) for s, v in DYN_SW
         raise WorkflowError(f"config dynamics.{_where}: orders {_bad} exceed fourier.max_order = "
                             f"{config['fourier']['max_order']} (allowed: 1..{config['fourier']['max_order']} "
                             "or 'selected')")
-DYN_CODE = src("dynamics/model.py", "dynamics/integrator.py", "dynamics/sweep.py", "dynamics/__init__.py",
-               "meshing.py", "stages/dynamics_sweep.py")
+try:  # every sweep range increasing, no more chunks than points: before any job
+    check_sweeps(DYN_SWEEPS)
+except ConfigError as exc:
+    raise WorkflowError(str(exc)) from None
+DYN_CODE = src("dynamics/model.py", "dynamics/integrator.py", "dynamics/sweep.py", "dynamics/sweep_grid.py",
+               "dynamics/__init__.py", "meshing.py", "stages/dynamics_sweep.py")
 
 
 def dyn_orders(sweep):
@@ -83,24 +90,7 @@ DYN_RESPONSE_ORDER = str(DYN["response"]["order"])
 DYN_RESPONSE_FILES = {load: f"{R}/dynamics/response_L{load}_O{DYN_RESPONSE_ORDER}.nc" for load in DYN_LOADS}
 
 
-def dyn_figure_names():
-    """Figure key -> file name (the notebook writes exactly these)."""
-    names = {}
-    for w in DYN["response"]["omega_h"]:
-        tag = f"{float(w):.2f}".replace(".", "p")
-        names[f"response_{tag}"] = f"dynamics_response_w{tag}"
-        names[f"pinion_{tag}"] = f"dynamics_pinion_xyz_w{tag}"
-    for order in dyn_orders("omega"):
-        names[f"bifurcation_{order}"] = f"dynamics_bifurcation_omega_O{order}"
-    names["damping"] = "dynamics_bifurcation_damping"
-    names["backlash"] = "dynamics_bifurcation_backlash"
-    names["spectra"] = "dynamics_spectra"
-    names["regime"] = "dynamics_regime_map"
-    names["lle"] = "dynamics_lle_omega"
-    return names
-
-
-DYN_FIGURES = dyn_figure_names()
+DYN_FIGURES = dynamics_figure_names(DYN["response"]["omega_h"], dyn_orders("omega"))
 
 
 def dyn_caption(name):
@@ -182,7 +172,7 @@ rule notebook_dynamics:
         nb="notebooks/04_dynamics.ipynb",
         sweeps=[f for files in DYN_SWEEP_FILES.values() for f in files.values()],
         responses=list(DYN_RESPONSE_FILES.values()),
-        code=src("plotting/dynamics.py", "plotting/style.py", "plotting/__init__.py"),
+        code=src("plotting/dynamics.py", "plotting/names.py", "plotting/style.py", "plotting/__init__.py"),
     output:
         html=f"{R}/notebooks/04_dynamics.html",
         figs=[

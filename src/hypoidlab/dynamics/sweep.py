@@ -33,23 +33,6 @@ PARAMETERS = ("omega_h", "zeta", "backlash")
 PASSES = ("up", "down", "fresh")
 
 
-def sweep_values(start: float, stop: float, points: int) -> np.ndarray:
-    """Uniformly spaced parameter values (both ends included)."""
-    if points < 1:
-        raise ConfigError(f"dynamics: sweep points = {points} (allowed: >= 1)")
-    if points > 1 and not stop > start:
-        raise ConfigError(f"dynamics: sweep range start = {start} must be < stop = {stop}")
-    return np.linspace(start, stop, points) if points > 1 else np.array([float(start)])
-
-
-def chunk_bounds(points: int, chunks: int) -> list[tuple[int, int]]:
-    """Contiguous index ranges [i0, i1) of ``chunks`` near-equal parts of ``points`` values."""
-    if not 1 <= chunks <= points:
-        raise ConfigError(f"dynamics: chunks = {chunks} (allowed: 1..{points}, the number of points)")
-    edges = np.linspace(0, points, chunks + 1).round().astype(int)
-    return [(int(edges[i]), int(edges[i + 1])) for i in range(chunks)]
-
-
 def model_at(dm: Dimensionless, parameter: str, value: float) -> Dimensionless:
     """The model with the swept parameter set: ω_h, ζ, or the total backlash 2b (m)."""
     if parameter == "omega_h":

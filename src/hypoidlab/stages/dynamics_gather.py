@@ -44,8 +44,10 @@ def concatenate(chunks: list[xr.Dataset]) -> xr.Dataset:
     got = [int(d.attrs["chunk"]) for d in chunks]
     if got != list(range(n)):
         raise ArtefactError(f"sweep '{chunks[0].attrs['sweep']}': chunks {got} given, expected 0..{n - 1}")
-    for key in ("sweep", "load", "fourier_order"):
-        vals = {str(d.attrs[key]) for d in chunks}
+    # the same sweep, and the same settings: every chunk's stage parameters hash alike (chunks of
+    # another configuration, e.g. another damping ratio or range, must not be joined)
+    for key in ("sweep", "load", "fourier_order", "hypoidlab_config_sha256"):
+        vals = {str(d.attrs.get(key)) for d in chunks}
         if len(vals) > 1:
             raise ArtefactError(f"chunks of different {key}: {sorted(vals)}")
     dim = "zeta" if chunks[0].attrs["sweep"] == "regime" else "point"

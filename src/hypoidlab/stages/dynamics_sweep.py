@@ -24,6 +24,7 @@ from ..dynamics.model import (
     nondimensionalise,
     series_orders,
 )
+from ..dynamics.sweep_grid import chunk_bounds, sweep_values
 from ..io import read_artefact, variable, write_artefact
 from ..meshing import KIND, validate_meshing
 from ._common import Progress, add_params_argument, stage_params
@@ -166,9 +167,9 @@ def run(args):
     sample = variable(np.arange(settings["sampled"], dtype=np.int32), ("sample",), "1",
                       "index of the sampled mesh period")
     if args.sweep == "regime":
-        omegas = sw.sweep_values(**spec["omega"])
-        zetas = sw.sweep_values(**spec["zeta"])
-        bounds = sw.chunk_bounds(zetas.size, spec["chunks"])
+        omegas = sweep_values(**spec["omega"])
+        zetas = sweep_values(**spec["zeta"])
+        bounds = chunk_bounds(zetas.size, spec["chunks"])
         if not 0 <= args.chunk < len(bounds):
             raise ConfigError(f"--chunk {args.chunk} (allowed: 0..{len(bounds) - 1})")
         i0, i1 = bounds[args.chunk]
@@ -182,8 +183,8 @@ def run(args):
         ds = chunk_dataset(res, ("zeta", "omega_h"), coords, attrs, dm.length_scale, dm.p)
     else:
         parameter, units, long_name = PARAMETER[args.sweep]
-        values = sw.sweep_values(**spec["range"])
-        bounds = sw.chunk_bounds(values.size, spec["chunks"])
+        values = sweep_values(**spec["range"])
+        bounds = chunk_bounds(values.size, spec["chunks"])
         if not 0 <= args.chunk < len(bounds):
             raise ConfigError(f"--chunk {args.chunk} (allowed: 0..{len(bounds) - 1})")
         i0, i1 = bounds[args.chunk]

@@ -116,8 +116,8 @@ def run(args):
     if params["n_teeth"] % 2 == 0 and not full_ring:
         raise ConfigError(f"--params ({SCHEMA}): key 'n_teeth' must be odd, got {params['n_teeth']}")
     progress = Progress(f"hypoid-compliance {args.member}", 4)
-    surfaces = read_artefact(args.surfaces)
-    blank = read_artefact(args.blank)
+    surfaces = read_artefact(args.surfaces, kind="hypoid-surfaces")
+    blank = read_artefact(args.blank, kind="hypoid-blank")
     drive, coast, lifts = read_flanks(surfaces, args.member, args.surfaces)
     fillets, fillet_status = read_fillets(surfaces, args.member)
     for side, st in fillet_status.items():

@@ -92,7 +92,7 @@ def run(args):
         if not np.array_equal(c["offset"], offs):
             raise ArtefactError(f"{key[0]} {key[1]} compliance has tooth offsets {c['offset'].tolist()}, "
                                 f"expected {offs.tolist()}")
-    tv = {lev: tvms_at(read_artefact(p), load, p)
+    tv = {lev: tvms_at(read_artefact(p, kind="meshing"), load, p)
           for lev, p in zip(LEVELS, (args.meshing, args.meshing_refined))}
     stats = {lev: (float(tv[lev].mean()), float(tv[lev].min()), float(tv[lev].max())) for lev in LEVELS}
     change = [stats["refined"][k] / stats["base"][k] - 1.0 for k in range(3)]

@@ -615,7 +615,7 @@ def run(args):
     from ._common import stage_params
 
     params = stage_params(args, "spur_verify")
-    geo = read_artefact(args.geometry)
+    geo = read_artefact(args.geometry, kind="spur_geometry")
     mesh = validate_meshing(read_artefact(args.meshing, kind=MESHING_KIND), args.meshing)
     refined = validate_meshing(read_artefact(args.meshing_refined, kind=MESHING_KIND), args.meshing_refined)
     pair = load_pair(geo)
