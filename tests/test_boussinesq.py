@@ -98,8 +98,43 @@ def test_flank_influence_symmetric_positive_definite():
     C = bq.flank_influence(g, E, NU, E, NU)
     assert np.allclose(C, C.T)
     assert np.linalg.eigvalsh(C).min() > 0
-    _, _, ds, dt = bq.flank_coordinates(g)
-    assert (ds * dt).sum() == pytest.approx(0.004 * 0.02, rel=1e-12)
+    cells = bq.flank_cells(g)
+    assert (cells.width * cells.height).sum() == pytest.approx(0.004 * 0.02, rel=1e-12)
+
+
+def _skewed_grid(gamma_deg: float, nu_=9, nv_=11, du=0.4e-3, dv=0.9e-3):
+    """A plane grid whose u and v lines meet at gamma (the shape of a face-milled flank grid)."""
+    from hypoidlab.geometry.grid import FlankGrid, tributary_area
+
+    g = np.radians(gamma_deg)
+    eu, ev = np.array([1.0, 0.0, 0.0]), np.array([np.cos(g), 0.0, np.sin(g)])
+    u, v = np.arange(nu_) * du, np.arange(nv_) * dv
+    pos = u[:, None, None] * eu + v[None, :, None] * ev
+    nrm = np.broadcast_to([0.0, 1.0, 0.0], pos.shape).copy()
+    return FlankGrid(pos, nrm, tributary_area(pos), np.zeros(pos.shape[:2]), np.zeros(pos.shape[:2]),
+                     u / du, v / dv)
+
+
+def test_skewed_grid_cells_at_their_true_positions_and_areas():
+    """On a skewed plane grid the cells keep the true area and the half-space influence between
+    distant cells is the point-force value K/r at the true distance r (developed coordinates that
+    ignore the skew put a node three rows and columns away at the wrong distance)."""
+    from hypoidlab.contact.ltca import contact_compliance
+
+    for gamma in (90.0, 60.0):
+        g = _skewed_grid(gamma)
+        cells = bq.flank_cells(g)
+        np.testing.assert_allclose(np.degrees(np.arccos(cells.cos)), gamma, atol=1e-9)
+        assert (cells.width * cells.height).sum() == pytest.approx(g.area.sum(), rel=1e-12)
+        P = g.position.reshape(-1, 3)
+        for i, j in ((0, P.shape[0] - 1), (40, 40 + 3 * 11 + 3), (40 + 3 * 11, 40 + 3)):
+            x, y = cells.offsets(i, j)
+            assert np.hypot(x, y) == pytest.approx(np.linalg.norm(P[j] - P[i]), rel=1e-12)
+        C = contact_compliance(g, E, NU, E, NU, near=2, order=6)
+        K = bq.compliance_factor(E, NU, E, NU)
+        far = np.linalg.norm(P[0] - P[-1])
+        assert C[0, -1] == pytest.approx(K / far, rel=2e-3)
+        assert np.allclose(C, C.T) and np.linalg.eigvalsh(C).min() > 0
 
 
 def test_bad_material_raises():

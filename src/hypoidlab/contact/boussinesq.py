@@ -26,6 +26,8 @@ tests.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 
@@ -106,50 +108,98 @@ PATCH_GAUSS_ORDER = 8
 
 def patch_matrix(xc, yc, dx, dy, E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0,
                  order: int = PATCH_GAUSS_ORDER, near: float = 3.0) -> np.ndarray:
+    """Patch-to-patch half-space compliance (m/N) of rectangles in one plane with parallel sides
+    (centres ``xc, yc``, sides ``dx, dy``, all (n,)): :func:`patch_matrix_offsets` of the centre
+    offsets X_ij = xc_j − xc_i, Y_ij = yc_j − yc_i."""
+    xc, yc = np.asarray(xc, float).ravel(), np.asarray(yc, float).ravel()
+    return patch_matrix_offsets(xc[None, :] - xc[:, None], yc[None, :] - yc[:, None], dx, dy, E1, nu1,
+                                E2, nu2, order, near)
+
+
+def patch_matrix_offsets(X, Y, dx, dy, E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0,
+                         order: int = PATCH_GAUSS_ORDER, near: float = 3.0) -> np.ndarray:
     """Patch-to-patch half-space compliance (m/N), symmetric.
 
     Entry (i, j) is the normal displacement averaged over rectangle i due to a uniform pressure
-    of total force 1 N over rectangle j (rectangles given by centres ``xc, yc`` and sides
-    ``dx, dy``, all (n,), in one plane with parallel sides). By Betti's reciprocal theorem the
-    exact matrix is symmetric. The average over rectangle i is integrated with an
-    ``order``×``order`` Gauss–Legendre rule of the closed-form displacement (continuous, so the
-    rule converges) for pairs closer than 1.5 times the larger patch size in both directions,
-    with a 3×3 rule for pairs closer than ``near`` sizes (smooth integrand there); farther
-    pairs take the displacement at the centre of rectangle i, whose relative difference from
-    the average is of order (size/distance)²/24 < 0.5 % for near = 3. The result is
-    symmetrised.
+    of total force 1 N over rectangle j; ``X[i, j], Y[i, j]`` (n, n) is the centre of rectangle j
+    relative to that of rectangle i in i's tangent frame, ``dx, dy`` (n,) the sides (rectangles
+    with parallel sides). By Betti's reciprocal theorem the exact matrix is symmetric. The
+    average over rectangle i is integrated with an ``order``×``order`` Gauss–Legendre rule of
+    the closed-form displacement (continuous, so the rule converges) for pairs closer than 1.5
+    times the larger patch size in both directions, with a 3×3 rule for pairs closer than
+    ``near`` sizes (smooth integrand there); farther pairs take the displacement at the centre of
+    rectangle i, whose relative difference from the average is of order (size/distance)²/24
+    (< 0.5 % for square patches at near = 3). The result is symmetrised.
     """
-    xc, yc = np.asarray(xc, float).ravel(), np.asarray(yc, float).ravel()
-    dx = np.broadcast_to(np.asarray(dx, float), xc.shape)
-    dy = np.broadcast_to(np.asarray(dy, float), xc.shape)
+    X, Y = np.asarray(X, float), np.asarray(Y, float)
+    n = X.shape[0]
+    dx = np.broadcast_to(np.asarray(dx, float), (n,))
+    dy = np.broadcast_to(np.asarray(dy, float), (n,))
+    if np.any(dx <= 0) or np.any(dy <= 0):
+        raise ValueError("patch_matrix: patch sides dx, dy must be > 0 m")
     k = compliance_factor(E1, nu1, E2, nu2)
-    out = rectangle_integral(xc[:, None], yc[:, None], xc[None, :], yc[None, :], dx[None, :],
-                             dy[None, :])
-    size_x = np.maximum(dx[:, None], dx[None, :])
-    size_y = np.maximum(dy[:, None], dy[None, :])
-    gap_x = np.abs(xc[:, None] - xc[None, :]) / size_x
-    gap_y = np.abs(yc[:, None] - yc[None, :]) / size_y
+    out = rectangle_integral(0.0, 0.0, X, Y, dx[None, :], dy[None, :])
+    gap_x = np.abs(X) / np.maximum(dx[:, None], dx[None, :])
+    gap_y = np.abs(Y) / np.maximum(dy[:, None], dy[None, :])
     close = (gap_x < near) & (gap_y < near)
     touching = (gap_x < 1.5) & (gap_y < 1.5)
-    # adjacent/overlapping pairs: order×order; the rest of the near ones: 4×4 (smooth integrand)
+    # adjacent/overlapping pairs: order×order; the rest of the near ones: 3×3 (smooth integrand)
     for mask, n_gauss in ((touching, order), (close & ~touching, min(order, 3))):
         rows, cols = np.nonzero(mask)
-        out[rows, cols] = patch_mean_integral(xc[rows], yc[rows], dx[rows], dy[rows],
-                                              xc[cols], yc[cols], dx[cols], dy[cols], n_gauss)
+        out[rows, cols] = patch_mean_integral(0.0, 0.0, dx[rows], dy[rows], X[rows, cols], Y[rows, cols],
+                                              dx[cols], dy[cols], n_gauss)
     out *= k / (dx * dy)[None, :]
     return 0.5 * (out + out.T)
 
 
-def flank_coordinates(grid) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Developed (tangent-plane) coordinates of a :class:`~hypoidlab.geometry.grid.FlankGrid`.
+@dataclass(frozen=True)
+class FlankCells:
+    """The cells of a flank grid as rectangles on the half-space, per node (arrays (N,), node
+    order = C order of the (nu, nv) grid, as in ``grid.position.reshape(-1, 3)``).
 
-    Returns ``(s, t, ds, dt)`` each (nu, nv): ``s`` arc length along the profile (u direction,
-    from the first row, measured on each face column), ``t`` arc length across the face (v
-    direction), and the cell sides ``ds, dt`` = half the distance between the neighbouring
-    nodes on either side (one-sided at the edges), so Σ ds·dt equals the sampled area for a
-    rectangular grid. These are the local coordinates in which the LTCA cells are treated as
-    rectangles on the half-space.
-    """
+    ``s``: arc length along the profile (u direction) from the first row, on each face column;
+    ``t``: arc length across the face (v direction) from the first column, on each row; ``ds``,
+    ``dt``: the cell sides along u and v, half the distance between the neighbouring nodes on
+    either side (one-sided at the edges); ``cos``, ``sin``: of the angle γ between the u and v
+    grid lines at the node (γ = 90° on the spur flanks, 55–80° on face-milled hypoid flanks).
+
+    Locally the grid is affine: a node j lies at (x, y) = (Δs + Δt cos γ, Δt sin γ) in the
+    tangent frame of node i (e_s along u, e_t normal to it in the tangent plane, toward +v),
+    Δs = s_j − s_i, Δt = t_j − t_i (:meth:`relative`). A cell, the parallelogram ds × dt with
+    angle γ, is taken as the rectangle of the same area and profile side, ``width`` = ds along e_s
+    by ``height`` = dt sin γ along e_t. For an orthogonal grid these are the developed
+    coordinates (Δs, Δt) and the rectangles ds × dt."""
+
+    s: np.ndarray
+    t: np.ndarray
+    ds: np.ndarray
+    dt: np.ndarray
+    cos: np.ndarray
+    sin: np.ndarray
+
+    @property
+    def width(self) -> np.ndarray:
+        return self.ds
+
+    @property
+    def height(self) -> np.ndarray:
+        return self.dt * self.sin
+
+    def relative(self, s0, t0, cos0, sin0, j):
+        """(x, y) of the nodes ``j`` in the tangent frame of a point (s0, t0) with grid angle γ0
+        (arguments broadcast)."""
+        d_s, d_t = self.s[j] - s0, self.t[j] - t0
+        return d_s + d_t * cos0, d_t * sin0
+
+    def offsets(self, i, j):
+        """(x, y) of the nodes ``j`` in the tangent frames of the nodes ``i`` (index arrays,
+        broadcast)."""
+        return self.relative(self.s[i], self.t[i], self.cos[i], self.sin[i], j)
+
+
+def flank_cells(grid) -> FlankCells:
+    """:class:`FlankCells` of a :class:`~hypoidlab.geometry.grid.FlankGrid`: the cells of the LTCA
+    and of the FE load patches on the half-space."""
     pos = np.asarray(grid.position)
     du = np.linalg.norm(np.diff(pos, axis=0), axis=-1)  # (nu-1, nv)
     dv = np.linalg.norm(np.diff(pos, axis=1), axis=-1)  # (nu, nv-1)
@@ -164,17 +214,23 @@ def flank_coordinates(grid) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndar
         hi = np.pad(d, pad)
         return 0.5 * (lo + hi)
 
-    return s, t, sides(du, 0), sides(dv, 1)
+    ru = np.gradient(pos, axis=0)
+    rv = np.gradient(pos, axis=1)
+    cos = np.einsum("ijk,ijk->ij", ru, rv) / (np.linalg.norm(ru, axis=-1) * np.linalg.norm(rv, axis=-1))
+    cos = np.clip(cos, -1.0, 1.0)
+    return FlankCells(s.ravel(), t.ravel(), sides(du, 0).ravel(), sides(dv, 1).ravel(), cos.ravel(),
+                      np.sqrt(1.0 - cos**2).ravel())
 
 
 def flank_influence(grid, E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0,
                     order: int = PATCH_GAUSS_ORDER) -> np.ndarray:
     """Half-space compliance between the cells of one flank grid (N×N, m/N, N = nu·nv).
 
-    Cells are the rectangles ``ds × dt`` of :func:`flank_coordinates` around each node (node
-    order = C order of the (nu, nv) grid, as in ``grid.position.reshape(-1, 3)``); the entries
-    are patch-to-patch averages (:func:`patch_matrix`). With both moduli this is the local
+    Cells of :func:`flank_cells` (node order = C order of the (nu, nv) grid); the entries are
+    patch-to-patch averages (:func:`patch_matrix_offsets`). With both moduli this is the local
     contact compliance of a contacting pair; with E2 = inf, that of one member alone.
     """
-    s, t, ds, dt = flank_coordinates(grid)
-    return patch_matrix(s.ravel(), t.ravel(), ds.ravel(), dt.ravel(), E1, nu1, E2, nu2, order)
+    cells = flank_cells(grid)
+    idx = np.arange(cells.s.size)
+    X, Y = cells.offsets(idx[:, None], idx[None, :])
+    return patch_matrix_offsets(X, Y, cells.width, cells.height, E1, nu1, E2, nu2, order)

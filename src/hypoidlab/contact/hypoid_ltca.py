@@ -58,7 +58,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .boussinesq import flank_coordinates, rectangle_integral
+from .boussinesq import flank_cells, rectangle_integral
 from .ltca import LTCAModel, MemberCompliance, RollResult, _interp2, bilinear_weights, roll_loop
 from .separation import MemberPlacement, PairGeometry, closure_field
 from .solver import SolverError
@@ -210,10 +210,11 @@ def half_space_factor(model: LTCAModel) -> float:
     """K = Σ(1 − ν²)/(πE) of both bodies, recovered from the far field of the model's contact
     compliance (there C_ij = K/2 (I_ij/A_j + I_ji/A_i) with the cell-centre integral I of
     :func:`hypoidlab.contact.boussinesq.rectangle_integral`, Johnson 1985 §3.2)."""
-    s, t, ds, dt = (a.ravel() for a in flank_coordinates(model.geo.pinion))
-    i, j = 0, s.size - 1  # opposite corners of the grid: beyond any near-field averaging
-    Iij = rectangle_integral(s[i], t[i], s[j], t[j], ds[j], dt[j]) / (ds[j] * dt[j])
-    Iji = rectangle_integral(s[j], t[j], s[i], t[i], ds[i], dt[i]) / (ds[i] * dt[i])
+    cells = flank_cells(model.geo.pinion)
+    w, h = cells.width, cells.height
+    i, j = 0, w.size - 1  # opposite corners of the grid: beyond any near-field averaging
+    Iij = rectangle_integral(0.0, 0.0, *cells.offsets(i, j), w[j], h[j]) / (w[j] * h[j])
+    Iji = rectangle_integral(0.0, 0.0, *cells.offsets(j, i), w[i], h[i]) / (w[i] * h[i])
     return float(2.0 * model.contact[i, j] / (Iij + Iji))
 
 
@@ -250,7 +251,7 @@ def load_centre_displacements(model: LTCAModel, pos, res, order: int = 6, K: flo
     vg = np.array([pos.gaps[a].v_gear[k] for a, k in zip(pa, na)])
     if K is None:
         K = half_space_factor(model)
-    s_n, t_n, ds_n, dt_n = (x.ravel() for x in flank_coordinates(geo.pinion))
+    cells = flank_cells(geo.pinion)
     g1, w1 = np.polynomial.legendre.leggauss(order)
     gx, gy = (a.ravel() for a in np.meshgrid(g1, g1, indexing="ij"))
     gw = 0.25 * np.outer(w1, w1).ravel()
@@ -285,13 +286,14 @@ def load_centre_displacements(model: LTCAModel, pos, res, order: int = 6, K: flo
                 w += float(_interp2(Cg, ig, wg, igb, wgb)[0] @ p[sb])
         # half-space part: the pair's own cells, read out over a cell-sized patch centred at c_a
         iw, ww = bilinear_weights(pin.u, pin.v, up, vp)
-        sc, tc = float(ww[0] @ s_n[iw[0]]), float(ww[0] @ t_n[iw[0]])
-        dsc, dtc = float(ww[0] @ ds_n[iw[0]]), float(ww[0] @ dt_n[iw[0]])
+        sc, tc, dsc, dtc, cosc, sinc = (float(ww[0] @ getattr(cells, f)[iw[0]])
+                                        for f in ("s", "t", "ds", "dt", "cos", "sin"))
         src = na[sel]
+        X, Y = cells.relative(sc, tc, cosc, sinc, src)
         # order² Gauss points of the box at once (the quadrature of patch_mean_integral)
-        I = rectangle_integral((sc + 0.5 * gx * dsc)[:, None], (tc + 0.5 * gy * dtc)[:, None], s_n[src][None],
-                               t_n[src][None], ds_n[src][None], dt_n[src][None])
-        w += float(K * (gw @ I / (ds_n[src] * dt_n[src])) @ p[sel])
+        I = rectangle_integral((0.5 * gx * dsc)[:, None], (0.5 * gy * dtc * sinc)[:, None], X[None], Y[None],
+                               cells.width[src][None], cells.height[src][None])
+        w += float(K * (gw @ I / (cells.width[src] * cells.height[src])) @ p[sel])
         h = float(np.cross(a2, c - o2) @ nA)
         s_un = float(tg[0] - tp[0])
         out["F"][A], out["w"][A], out["h"][A], out["s"][A] = FA, w, h, s_un

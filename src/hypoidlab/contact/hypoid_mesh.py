@@ -42,12 +42,13 @@ segment into a cantilevered arc far softer than the closed ring. Toe and heel fa
 Compliance: assembly, clamping, LU factorisation, facet load quadrature and the near-field
 removal are those of :mod:`hypoidlab.contact.fe` (``elastic_model``, ``facet_quadrature``,
 ``facets_by_nodes``, :class:`~hypoidlab.contact.fe.BulkCompliance`) and
-:func:`hypoidlab.contact.boussinesq.patch_matrix`. Only the load patch differs: the flank is not
-developable, so patch j is the set of flank points whose coordinates in the tangent plane of node
-j (e_s along the grid's u, e_t = n × e_s) satisfy |s| ≤ a_s, |t| ≤ a_z; the rectangle is clipped at
-the mesh flank's edges (tip, toe, heel, root) and placed, for the half-space, at the grid's
-developed coordinates (:func:`hypoidlab.contact.boussinesq.flank_coordinates`). Load and readout
-use the same operator, so C[0] = Lᵀ K⁻¹ L is symmetric (Maxwell–Betti).
+:func:`hypoidlab.contact.boussinesq.patch_matrix_offsets`. Only the load patch differs: the flank
+is not developable, so patch j is the set of flank points whose coordinates in the tangent plane of
+node j (e_s along the grid's u, e_t = n × e_s) satisfy |s| ≤ a_s, |t| ≤ a_z; the rectangle is
+clipped at the mesh flank's edges (tip, toe, heel, root) and placed, for the half-space, in each
+receiving node's tangent frame at the locally affine position of the skewed grid
+(:class:`hypoidlab.contact.boussinesq.FlankCells`). Load and readout use the same operator, so
+C[0] = Lᵀ K⁻¹ L is symmetric (Maxwell–Betti).
 """
 
 from __future__ import annotations
@@ -864,10 +865,15 @@ def hypoid_compliance(drive, coast, *, z_teeth: int, support: Support, E: float,
         sector.correction = diff
         timing["full_ring_correction"] = time.perf_counter() - tc
     t3 = time.perf_counter()
-    s_dev, t_dev, _, _ = boussinesq.flank_coordinates(drive)
-    sc = s_dev.ravel() + 0.5 * (s_lo + s_hi)
-    tc_ = t_dev.ravel() + 0.5 * (t_lo + t_hi)
-    hs = boussinesq.patch_matrix(sc, tc_, s_hi - s_lo, t_hi - t_lo, E, nu)
+    # the patches in each receiving node's tangent frame: node offsets of the (skewed) grid plus
+    # the offsets of the clipped patch centres from their nodes
+    cells = boussinesq.flank_cells(drive)
+    every = np.arange(cells.s.size)
+    X, Y = cells.offsets(every[:, None], every[None, :])
+    ms, mt = 0.5 * (s_lo + s_hi), 0.5 * (t_lo + t_hi)
+    X += ms[None, :] - ms[:, None]
+    Y += mt[None, :] - mt[:, None]
+    hs = boussinesq.patch_matrix_offsets(X, Y, s_hi - s_lo, t_hi - t_lo, E, nu)
     k0 = list(offsets).index(0)
     C[k0] -= hs
     t4 = time.perf_counter()

@@ -51,7 +51,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .boussinesq import compliance_factor, flank_coordinates, patch_mean_integral, rectangle_integral
+from .boussinesq import compliance_factor, flank_cells, patch_mean_integral, rectangle_integral
 from .separation import MemberPlacement, PairGap, PairGeometry, closure_field
 from .solver import LoadSolution, SolverError, solve_load_distribution
 
@@ -116,31 +116,35 @@ def contact_compliance(grid, E1: float, nu1: float, E2: float, nu2: float, near:
                        order: int = 6) -> np.ndarray:
     """Half-space compliance of both bodies between the cells of one flank grid (N×N, m/N).
 
-    Cells are the developed rectangles of :func:`hypoidlab.contact.boussinesq.flank_coordinates`.
-    Entries between cells at most ``near`` grid steps apart in both directions are the
-    displacement averaged over the receiving cell (``order``² Gauss–Legendre points); farther
-    entries use the displacement at the receiving cell's centre, where the integrand is smooth
-    (relative difference O((cell/distance)²/24)). Symmetrised. Formulas: Johnson, Contact
-    Mechanics (1985) §3.2 (see :mod:`hypoidlab.contact.boussinesq`).
+    Cells are the rectangles of :func:`hypoidlab.contact.boussinesq.flank_cells`, at their
+    positions in each receiving cell's tangent frame (skewed grids included). Entries between
+    cells at most ``near`` grid steps apart in both directions are the displacement averaged
+    over the receiving cell (``order``² Gauss–Legendre points); farther entries use the
+    displacement at the receiving cell's centre, where the integrand is smooth (relative
+    difference O((cell/distance)²/24)). Symmetrised. Formulas: Johnson, Contact Mechanics (1985)
+    §3.2 (see :mod:`hypoidlab.contact.boussinesq`).
     """
-    s, t, ds, dt = (a.ravel() for a in flank_coordinates(grid))
+    cells = flank_cells(grid)
+    w, h = cells.width, cells.height
+    n = w.size
     nu_, nv_ = grid.shape
     k = compliance_factor(E1, nu1, E2, nu2)
-    area = ds * dt
-    C = np.empty((s.size, s.size))
-    for r in range(0, s.size, 512):  # row blocks: temporaries of 512 × N, not N × N
-        q = slice(r, r + 512)
-        C[q] = k * rectangle_integral(s[q, None], t[q, None], s[None, :], t[None, :], ds[None, :],
-                                      dt[None, :]) / area[None, :]
-    iu, iv = np.divmod(np.arange(s.size), nv_)
+    area = w * h
+    C = np.empty((n, n))
+    every = np.arange(n)
+    for r in range(0, n, 512):  # row blocks: temporaries of 512 × N, not N × N
+        q = every[r:r + 512, None]
+        X, Y = cells.offsets(q, every[None, :])
+        C[r:r + 512] = k * rectangle_integral(0.0, 0.0, X, Y, w[None, :], h[None, :]) / area[None, :]
+    iu, iv = np.divmod(every, nv_)
     di, dj = np.meshgrid(np.arange(-near, near + 1), np.arange(-near, near + 1), indexing="ij")
     ii = (iu[:, None] + di.ravel()[None, :])
     jj = (iv[:, None] + dj.ravel()[None, :])
     ok = (ii >= 0) & (ii < nu_) & (jj >= 0) & (jj < nv_)
-    rows = np.repeat(np.arange(s.size)[:, None], ii.shape[1], axis=1)[ok]
+    rows = np.repeat(every[:, None], ii.shape[1], axis=1)[ok]
     cols = (ii * nv_ + jj)[ok]
-    acc = patch_mean_integral(s[rows], t[rows], ds[rows], dt[rows], s[cols], t[cols], ds[cols], dt[cols],
-                              order)
+    X, Y = cells.offsets(rows, cols)
+    acc = patch_mean_integral(0.0, 0.0, w[rows], h[rows], X, Y, w[cols], h[cols], order)
     C[rows, cols] = k * acc / area[cols]
     C += C.T
     C *= 0.5
