@@ -124,7 +124,10 @@ def test_skewed_grid_cells_at_their_true_positions_and_areas():
     for gamma in (90.0, 60.0):
         g = _skewed_grid(gamma)
         cells = bq.flank_cells(g)
-        np.testing.assert_allclose(np.degrees(np.arccos(cells.cos)), gamma, atol=1e-9)
+        inner = np.zeros(g.shape, bool)
+        inner[1:-1, 1:-1] = True
+        np.testing.assert_allclose(cells.height[inner.ravel()], 0.9e-3 * np.sin(np.radians(gamma)),
+                                   rtol=1e-12)
         assert (cells.width * cells.height).sum() == pytest.approx(g.area.sum(), rel=1e-12)
         P = g.position.reshape(-1, 3)
         for i, j in ((0, P.shape[0] - 1), (40, 40 + 3 * 11 + 3), (40 + 3 * 11, 40 + 3)):

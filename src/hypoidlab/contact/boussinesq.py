@@ -152,74 +152,63 @@ def patch_matrix_offsets(X, Y, dx, dy, E1: float, nu1: float, E2: float = np.inf
     return 0.5 * (out + out.T)
 
 
+def tangent_frames(grid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per node (N, 3) of a flank grid: unit normal n, profile tangent e_s (along u, ⟂ n) and
+    e_t = n × e_s oriented along +v (the tangent frame of the node's cell and FE load patch)."""
+    pos = np.asarray(grid.position, float)
+    n = np.asarray(grid.normal, float).reshape(-1, 3)
+    n = n / np.linalg.norm(n, axis=1, keepdims=True)
+    ru = np.gradient(pos, grid.u, axis=0).reshape(-1, 3)
+    rv = np.gradient(pos, grid.v, axis=1).reshape(-1, 3)
+    es = ru - (ru * n).sum(1, keepdims=True) * n
+    es /= np.linalg.norm(es, axis=1, keepdims=True)
+    et = np.cross(n, es)
+    et *= np.sign((et * rv).sum(1, keepdims=True))
+    return n, es, et
+
+
 @dataclass(frozen=True)
 class FlankCells:
-    """The cells of a flank grid as rectangles on the half-space, per node (arrays (N,), node
-    order = C order of the (nu, nv) grid, as in ``grid.position.reshape(-1, 3)``).
+    """The cells of a flank grid as rectangles on the half-space, per node (node order = C order
+    of the (nu, nv) grid, as in ``grid.position.reshape(-1, 3)``).
 
-    ``s``: arc length along the profile (u direction) from the first row, on each face column;
-    ``t``: arc length across the face (v direction) from the first column, on each row; ``ds``,
-    ``dt``: the cell sides along u and v, half the distance between the neighbouring nodes on
-    either side (one-sided at the edges); ``cos``, ``sin``: of the angle γ between the u and v
-    grid lines at the node (γ = 90° on the spur flanks, 55–80° on face-milled hypoid flanks).
+    ``position`` (N, 3) and the tangent frame ``e_s`` (along u), ``e_t`` (N, 3) of each node;
+    the cell is the rectangle ``width`` × ``height`` (N,) along (e_s, e_t): width = ds, the profile
+    side (half the distance to the neighbouring nodes on either side, one-sided at the edges),
+    height = A/ds with A the node's tributary area (for the orthogonal spur grids the face side dt;
+    on the skewed face-milled grids, u–v angle γ = 55–80°, dt sin γ, the parallelogram's area).
+    Another cell is seen from cell i at its position projected on i's tangent plane
+    (:meth:`offsets`): exact in the near field that the half-space model is for, and independent
+    of how the grid lines run (developed arc lengths along u and v misplace cells of other rows
+    and columns on a skewed grid)."""
 
-    Locally the grid is affine: a node j lies at (x, y) = (Δs + Δt cos γ, Δt sin γ) in the
-    tangent frame of node i (e_s along u, e_t normal to it in the tangent plane, toward +v),
-    Δs = s_j − s_i, Δt = t_j − t_i (:meth:`relative`). A cell, the parallelogram ds × dt with
-    angle γ, is taken as the rectangle of the same area and profile side, ``width`` = ds along e_s
-    by ``height`` = dt sin γ along e_t. For an orthogonal grid these are the developed
-    coordinates (Δs, Δt) and the rectangles ds × dt."""
+    position: np.ndarray
+    e_s: np.ndarray
+    e_t: np.ndarray
+    width: np.ndarray
+    height: np.ndarray
 
-    s: np.ndarray
-    t: np.ndarray
-    ds: np.ndarray
-    dt: np.ndarray
-    cos: np.ndarray
-    sin: np.ndarray
-
-    @property
-    def width(self) -> np.ndarray:
-        return self.ds
-
-    @property
-    def height(self) -> np.ndarray:
-        return self.dt * self.sin
-
-    def relative(self, s0, t0, cos0, sin0, j):
-        """(x, y) of the nodes ``j`` in the tangent frame of a point (s0, t0) with grid angle γ0
-        (arguments broadcast)."""
-        d_s, d_t = self.s[j] - s0, self.t[j] - t0
-        return d_s + d_t * cos0, d_t * sin0
+    def relative(self, origin, e_s, e_t, j):
+        """(x, y) of the cells ``j`` in the tangent frame (``origin``, ``e_s``, ``e_t``), arrays
+        broadcast over the leading axes (the last one is xyz)."""
+        d = self.position[j] - origin
+        return np.einsum("...k,...k->...", d, e_s), np.einsum("...k,...k->...", d, e_t)
 
     def offsets(self, i, j):
-        """(x, y) of the nodes ``j`` in the tangent frames of the nodes ``i`` (index arrays,
+        """(x, y) of the cells ``j`` in the tangent frames of the cells ``i`` (index arrays,
         broadcast)."""
-        return self.relative(self.s[i], self.t[i], self.cos[i], self.sin[i], j)
+        return self.relative(self.position[i], self.e_s[i], self.e_t[i], j)
 
 
 def flank_cells(grid) -> FlankCells:
     """:class:`FlankCells` of a :class:`~hypoidlab.geometry.grid.FlankGrid`: the cells of the LTCA
-    and of the FE load patches on the half-space."""
+    and the places of the FE load patches on the half-space."""
     pos = np.asarray(grid.position)
     du = np.linalg.norm(np.diff(pos, axis=0), axis=-1)  # (nu-1, nv)
-    dv = np.linalg.norm(np.diff(pos, axis=1), axis=-1)  # (nu, nv-1)
-    s = np.concatenate([np.zeros((1, pos.shape[1])), np.cumsum(du, axis=0)], axis=0)
-    t = np.concatenate([np.zeros((pos.shape[0], 1)), np.cumsum(dv, axis=1)], axis=1)
-
-    def sides(d, axis):
-        pad = [(0, 0), (0, 0)]
-        pad[axis] = (1, 0)
-        lo = np.pad(d, pad)
-        pad[axis] = (0, 1)
-        hi = np.pad(d, pad)
-        return 0.5 * (lo + hi)
-
-    ru = np.gradient(pos, axis=0)
-    rv = np.gradient(pos, axis=1)
-    cos = np.einsum("ijk,ijk->ij", ru, rv) / (np.linalg.norm(ru, axis=-1) * np.linalg.norm(rv, axis=-1))
-    cos = np.clip(cos, -1.0, 1.0)
-    return FlankCells(s.ravel(), t.ravel(), sides(du, 0).ravel(), sides(dv, 1).ravel(), cos.ravel(),
-                      np.sqrt(1.0 - cos**2).ravel())
+    ds = 0.5 * (np.pad(du, [(1, 0), (0, 0)]) + np.pad(du, [(0, 1), (0, 0)]))
+    _, es, et = tangent_frames(grid)
+    width = ds.ravel()
+    return FlankCells(pos.reshape(-1, 3), es, et, width, np.asarray(grid.area, float).ravel() / width)
 
 
 def flank_influence(grid, E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0,
@@ -231,6 +220,6 @@ def flank_influence(grid, E1: float, nu1: float, E2: float = np.inf, nu2: float 
     contact compliance of a contacting pair; with E2 = inf, that of one member alone.
     """
     cells = flank_cells(grid)
-    idx = np.arange(cells.s.size)
+    idx = np.arange(cells.width.size)
     X, Y = cells.offsets(idx[:, None], idx[None, :])
     return patch_matrix_offsets(X, Y, cells.width, cells.height, E1, nu1, E2, nu2, order)

@@ -286,12 +286,15 @@ def load_centre_displacements(model: LTCAModel, pos, res, order: int = 6, K: flo
                 w += float(_interp2(Cg, ig, wg, igb, wgb)[0] @ p[sb])
         # half-space part: the pair's own cells, read out over a cell-sized patch centred at c_a
         iw, ww = bilinear_weights(pin.u, pin.v, up, vp)
-        sc, tc, dsc, dtc, cosc, sinc = (float(ww[0] @ getattr(cells, f)[iw[0]])
-                                        for f in ("s", "t", "ds", "dt", "cos", "sin"))
+        origin, e_s, e_t = (ww[0] @ getattr(cells, f)[iw[0]] for f in ("position", "e_s", "e_t"))
+        e_s /= np.linalg.norm(e_s)
+        e_t -= (e_t @ e_s) * e_s
+        e_t /= np.linalg.norm(e_t)
+        wc, hc = float(ww[0] @ cells.width[iw[0]]), float(ww[0] @ cells.height[iw[0]])
         src = na[sel]
-        X, Y = cells.relative(sc, tc, cosc, sinc, src)
+        X, Y = cells.relative(origin, e_s, e_t, src)
         # order² Gauss points of the box at once (the quadrature of patch_mean_integral)
-        I = rectangle_integral((0.5 * gx * dsc)[:, None], (0.5 * gy * dtc * sinc)[:, None], X[None], Y[None],
+        I = rectangle_integral((0.5 * gx * wc)[:, None], (0.5 * gy * hc)[:, None], X[None], Y[None],
                                cells.width[src][None], cells.height[src][None])
         w += float(K * (gw @ I / (cells.width[src] * cells.height[src])) @ p[sel])
         h = float(np.cross(a2, c - o2) @ nA)

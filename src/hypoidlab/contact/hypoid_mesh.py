@@ -45,8 +45,8 @@ removal are those of :mod:`hypoidlab.contact.fe` (``elastic_model``, ``facet_qua
 :func:`hypoidlab.contact.boussinesq.patch_matrix_offsets`. Only the load patch differs: the flank
 is not developable, so patch j is the set of flank points whose coordinates in the tangent plane of
 node j (e_s along the grid's u, e_t = n × e_s) satisfy |s| ≤ a_s, |t| ≤ a_z; the rectangle is
-clipped at the mesh flank's edges (tip, toe, heel, root) and placed, for the half-space, in each
-receiving node's tangent frame at the locally affine position of the skewed grid
+clipped at the mesh flank's edges (tip, toe, heel, root) and seen, for the half-space, at its
+centre projected on each receiving patch's tangent plane
 (:class:`hypoidlab.contact.boussinesq.FlankCells`). Load and readout use the same operator, so
 C[0] = Lᵀ K⁻¹ L is symmetric (Maxwell–Betti).
 """
@@ -670,22 +670,6 @@ def hypoid_sector(drive, coast, z_teeth: int, support: Support, spec: MeshSpec =
 # ----------------------------------------------------------------------------------------------
 # flank load patches and influence numbers
 # ----------------------------------------------------------------------------------------------
-def _tangent_frames(grid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per node (N, 3) unit normal n, profile tangent e_s (along u, ⟂ n), e_t = n × e_s oriented
-    along +v."""
-    pos = np.asarray(grid.position, float)
-    n = np.asarray(grid.normal, float).reshape(-1, 3)
-    n = n / np.linalg.norm(n, axis=1, keepdims=True)
-    ru = np.gradient(pos, grid.u, axis=0).reshape(-1, 3)
-    rv = np.gradient(pos, grid.v, axis=1).reshape(-1, 3)
-    es = ru - (ru * n).sum(1, keepdims=True) * n
-    es /= np.linalg.norm(es, axis=1, keepdims=True)
-    et = np.cross(n, es)
-    et *= np.sign((et * rv).sum(1, keepdims=True))
-    return n, es, et
-
-
-
 def _crossing(x: np.ndarray, y: np.ndarray, default: float) -> float:
     """y interpolated where the edge coordinate x crosses 0 (``default`` when it does not)."""
     if not x.min() <= 0 <= x.max():
@@ -747,7 +731,7 @@ def flank_operator(sector: HypoidSector, model: ElasticModel, grid, tooth: int, 
     ang = 2 * math.pi * tooth / sector.z_teeth
     g = grid.rotated(ang) if tooth else grid
     pos = np.asarray(g.position, float).reshape(-1, 3)
-    n, es, et = _tangent_frames(g)
+    n, es, et = boussinesq.tangent_frames(g)
     d = xq[:, None, :] - pos[None]  # (nq, N, 3)
     s = np.einsum("qjk,jk->qj", d, es)
     t = np.einsum("qjk,jk->qj", d, et)
@@ -865,15 +849,14 @@ def hypoid_compliance(drive, coast, *, z_teeth: int, support: Support, E: float,
         sector.correction = diff
         timing["full_ring_correction"] = time.perf_counter() - tc
     t3 = time.perf_counter()
-    # the patches in each receiving node's tangent frame: node offsets of the (skewed) grid plus
-    # the offsets of the clipped patch centres from their nodes
-    cells = boussinesq.flank_cells(drive)
-    every = np.arange(cells.s.size)
-    X, Y = cells.offsets(every[:, None], every[None, :])
-    ms, mt = 0.5 * (s_lo + s_hi), 0.5 * (t_lo + t_hi)
-    X += ms[None, :] - ms[:, None]
-    Y += mt[None, :] - mt[:, None]
-    hs = boussinesq.patch_matrix_offsets(X, Y, s_hi - s_lo, t_hi - t_lo, E, nu)
+    # the clipped patches at their centres, seen in each receiving patch's tangent frame
+    _, es, et = boussinesq.tangent_frames(drive)
+    centre = (drive.position.reshape(-1, 3) + (0.5 * (s_lo + s_hi))[:, None] * es
+              + (0.5 * (t_lo + t_hi))[:, None] * et)
+    patches = boussinesq.FlankCells(centre, es, et, s_hi - s_lo, t_hi - t_lo)
+    every = np.arange(centre.shape[0])
+    X, Y = patches.offsets(every[:, None], every[None, :])
+    hs = boussinesq.patch_matrix_offsets(X, Y, patches.width, patches.height, E, nu)
     k0 = list(offsets).index(0)
     C[k0] -= hs
     t4 = time.perf_counter()
