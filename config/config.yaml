@@ -91,7 +91,7 @@ hypoid:
   geometry:
     # LTCA contact grids, 41 x 61 nodes (profile x face): the grid-convergence study in
     # docs/ltca_hypoid.md (21 x 31 ... 61 x 91) shows a cell-size error of the mean TVMS against the
-    # extrapolation to zero cell size: at 2000 N m +8.9 % on 21 x 31, +3.3 % here (+15 % at 30 N m)
+    # extrapolation to zero cell size: at 2000 N m +11 % on 21 x 31, +4.8 % here (+20 % at 30 N m)
     gear_grid:
       nu: 41
       nv: 61
@@ -190,12 +190,13 @@ dynamics:
       orders: [selected]
     backlash:
       # where the paper's transition to chaos with growing backlash is: light load, omega_h in the
-      # 30 N m chaotic band of the regime map (docs/dynamics.md); 500 N m for contrast
+      # middle of the 30 N m chaotic band of the regime map at zeta = 0.06 (omega_h 1.28-1.35,
+      # docs/dynamics.md); 500 N m for contrast
       range:
         start: 0.0
         stop: 5.0e-05
         points: 200
-      omega_h: 1.25
+      omega_h: 1.3
       chunks: 2
       orders: [selected]
       loads: [30, 500]
