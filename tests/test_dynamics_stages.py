@@ -153,6 +153,15 @@ def test_missing_load_and_bad_order_are_clear_errors(artefacts, capsys):
                "--out", str(d / "x.nc")])
     assert rc == 2 and "--chunk 5" in capsys.readouterr().err
     assert not (d / "x.nc").exists()
+    # a meshing artefact the Fourier artefact was not fitted to (stiffness 1 % higher)
+    other = synthetic_meshing()
+    other["tvms"] = other["tvms"] * 1.01
+    odd = write_artefact(other, d / "meshing_other.nc", title="synthetic", stage="test", kind=KIND)
+    _, _, f, p = artefacts
+    rc = main(["dynamics-sweep", "--params", p, "--meshing", str(odd), "--fourier", f, "--load", "300",
+               "--order", "2", "--sweep", "omega", "--chunk", "0", "--out", str(d / "x.nc")])
+    assert rc == 2 and "not fitted to this meshing artefact: mean TVMS at 300 N m" in capsys.readouterr().err
+    assert not (d / "x.nc").exists()
 
 
 def test_selected_order_reuses_an_integer_order_run(artefacts):

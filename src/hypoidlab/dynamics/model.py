@@ -370,6 +370,22 @@ def series_orders(fourier_ds: xr.Dataset, load: float, order, te_excitation: str
             resolve_order(fourier_ds, te, fi, order) if te else 0)
 
 
+def check_fit_of(meshing: xr.Dataset, fourier_ds: xr.Dataset, li: int, fi: int, load: float,
+                 rtol: float = 1e-9) -> None:
+    """The Fourier artefact was fitted to this meshing artefact at this load: its order-1 mean of
+    the TVMS is the cycle mean of the data (uniform samples over one period: the constant of the
+    least-squares fit is the sample mean) and its λ_g the cycle mean of ``lambda_gear``. Raises
+    :class:`ArtefactError` otherwise (e.g. the Fourier file of another gear, load set or build)."""
+    pairs = (("mean TVMS", float(fourier_ds["tvms_mean"].values[fi, 0]),
+              float(meshing["tvms"].values[li].mean())),
+             ("mean lambda_gear", float(fourier_ds["lambda_gear_mean"].values[fi]),
+              float(meshing["lambda_gear"].values[li].mean())))
+    for name, fitted, data in pairs:
+        if not abs(fitted - data) <= rtol * abs(data):
+            raise ArtefactError(f"the Fourier artefact was not fitted to this meshing artefact: {name} at "
+                                f"{load:g} N m is {fitted:.10g} there and {data:.10g} here")
+
+
 def build_model(meshing: xr.Dataset, fourier_ds: xr.Dataset, load: float, order, params: dict
                 ) -> GearPairModel:
     """The dimensional model at gear torque ``load`` (N m) with Fourier ``order`` (int or "selected").
@@ -382,6 +398,7 @@ def build_model(meshing: xr.Dataset, fourier_ds: xr.Dataset, load: float, order,
     """
     li = _load_index(meshing["load"].values, load, "meshing artefact")
     fi = _load_index(fourier_ds["load"].values, load, "Fourier artefact")
+    check_fit_of(meshing, fourier_ds, li, fi, load)
     loa = meshing["loa"].values[li].mean(axis=0)
     norm = np.linalg.norm(loa)
     if not norm > 0.5:
