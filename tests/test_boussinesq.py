@@ -130,6 +130,10 @@ def test_skewed_grid_cells_at_their_true_positions_and_areas():
                                    rtol=1e-12)
         assert (cells.width * cells.height).sum() == pytest.approx(g.area.sum(), rel=1e-12)
         P = g.position.reshape(-1, 3)
+        every = np.arange(P.shape[0])
+        X, Y = cells.all_offsets(block=7)  # row blocks equal the whole broadcast
+        whole = cells.offsets(every[:, None], every[None, :])
+        np.testing.assert_array_equal(np.stack([X, Y]), np.stack(whole))
         for i, j in ((0, P.shape[0] - 1), (40, 40 + 3 * 11 + 3), (40 + 3 * 11, 40 + 3)):
             x, y = cells.offsets(i, j)
             assert np.hypot(x, y) == pytest.approx(np.linalg.norm(P[j] - P[i]), rel=1e-12)

@@ -199,6 +199,16 @@ class FlankCells:
         broadcast)."""
         return self.relative(self.position[i], self.e_s[i], self.e_t[i], j)
 
+    def all_offsets(self, block: int = 512) -> tuple[np.ndarray, np.ndarray]:
+        """(X, Y) (N, N): every cell in the frame of every cell, in row blocks (temporaries of
+        block × N × 3, not N × N × 3)."""
+        n = self.width.size
+        X, Y = np.empty((n, n)), np.empty((n, n))
+        every = np.arange(n)
+        for r in range(0, n, block):
+            X[r:r + block], Y[r:r + block] = self.offsets(every[r:r + block, None], every[None, :])
+        return X, Y
+
 
 def flank_cells(grid) -> FlankCells:
     """:class:`FlankCells` of a :class:`~hypoidlab.geometry.grid.FlankGrid`: the cells of the LTCA
@@ -220,6 +230,4 @@ def flank_influence(grid, E1: float, nu1: float, E2: float = np.inf, nu2: float 
     contact compliance of a contacting pair; with E2 = inf, that of one member alone.
     """
     cells = flank_cells(grid)
-    idx = np.arange(cells.width.size)
-    X, Y = cells.offsets(idx[:, None], idx[None, :])
-    return patch_matrix_offsets(X, Y, cells.width, cells.height, E1, nu1, E2, nu2, order)
+    return patch_matrix_offsets(*cells.all_offsets(), cells.width, cells.height, E1, nu1, E2, nu2, order)

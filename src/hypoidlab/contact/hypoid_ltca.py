@@ -206,11 +206,12 @@ def untracked_closure(model: HypoidLTCAModel, phi1: float, phi2: float, logical:
 # ---------------------------------------------------------------------------------------------
 # CED from the elastic displacement at each pair's load centre
 # ---------------------------------------------------------------------------------------------
-def half_space_factor(model: LTCAModel) -> float:
+def half_space_factor(model: LTCAModel, cells=None) -> float:
     """K = Σ(1 − ν²)/(πE) of both bodies, recovered from the far field of the model's contact
     compliance (there C_ij = K/2 (I_ij/A_j + I_ji/A_i) with the cell-centre integral I of
-    :func:`hypoidlab.contact.boussinesq.rectangle_integral`, Johnson 1985 §3.2)."""
-    cells = flank_cells(model.geo.pinion)
+    :func:`hypoidlab.contact.boussinesq.rectangle_integral`, Johnson 1985 §3.2); ``cells`` the
+    model's :func:`~hypoidlab.contact.boussinesq.flank_cells` (computed when not given)."""
+    cells = flank_cells(model.geo.pinion) if cells is None else cells
     w, h = cells.width, cells.height
     i, j = 0, w.size - 1  # opposite corners of the grid: beyond any near-field averaging
     Iij = rectangle_integral(0.0, 0.0, *cells.offsets(i, j), w[j], h[j]) / (w[j] * h[j])
@@ -218,7 +219,8 @@ def half_space_factor(model: LTCAModel) -> float:
     return float(2.0 * model.contact[i, j] / (Iij + Iji))
 
 
-def load_centre_displacements(model: LTCAModel, pos, res, order: int = 6, K: float | None = None):
+def load_centre_displacements(model: LTCAModel, pos, res, order: int = 6, K: float | None = None,
+                              cells=None):
     """Elastic approach of both members at the load centre of every loaded pair (arrays (n_pairs,)).
 
     The paper's CED (Wang et al. 2024, eqs. 7–10) is the displacement of the meshing point that
@@ -249,9 +251,9 @@ def load_centre_displacements(model: LTCAModel, pos, res, order: int = 6, K: flo
     n = np.array([pos.gaps[a].normal[k] for a, k in zip(pa, na)]).reshape(-1, 3)
     ug = np.array([pos.gaps[a].u_gear[k] for a, k in zip(pa, na)])
     vg = np.array([pos.gaps[a].v_gear[k] for a, k in zip(pa, na)])
+    cells = flank_cells(geo.pinion) if cells is None else cells  # geometry only: callers pass it once
     if K is None:
-        K = half_space_factor(model)
-    cells = flank_cells(geo.pinion)
+        K = half_space_factor(model, cells)
     g1, w1 = np.polynomial.legendre.leggauss(order)
     gx, gy = (a.ravel() for a in np.meshgrid(g1, g1, indexing="ij"))
     gw = 0.25 * np.outer(w1, w1).ravel()
@@ -352,7 +354,8 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
     offset = np.full((nr, npair), np.nan)
     theta_max = rr.theta.max(axis=0)
     surf = model.geo.surface
-    K = half_space_factor(model)
+    cells = flank_cells(model.geo.pinion)
+    K = half_space_factor(model, cells)
     geo_clock = np.array(rr.timing["geometry"], float)
     solve_clock = np.array(rr.timing["solve"], float)
     for j, pos in enumerate(model.positions):
@@ -393,7 +396,7 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
             ced_node[il, j] = float(p @ w) / fmag
             ced_peak[il, j] = res.lambda_gear * float(np.max((w / h)[loaded]))
             sigma[il, j] = float(p @ s) / (T * sol.theta)
-            _, wA, hA, sA, gA = load_centre_displacements(model, pos, res, readout_order, K)
+            _, wA, hA, sA, gA = load_centre_displacements(model, pos, res, readout_order, K, cells)
             c_w[il, j], c_s[il, j], c_g[il, j] = wA, sA, gA
             TA = np.bincount(pa, weights=p * h, minlength=npair)  # pair torques
             ok = np.isfinite(wA)

@@ -854,9 +854,7 @@ def hypoid_compliance(drive, coast, *, z_teeth: int, support: Support, E: float,
     centre = (drive.position.reshape(-1, 3) + (0.5 * (s_lo + s_hi))[:, None] * es
               + (0.5 * (t_lo + t_hi))[:, None] * et)
     patches = boussinesq.FlankCells(centre, es, et, s_hi - s_lo, t_hi - t_lo)
-    every = np.arange(centre.shape[0])
-    X, Y = patches.offsets(every[:, None], every[None, :])
-    hs = boussinesq.patch_matrix_offsets(X, Y, patches.width, patches.height, E, nu)
+    hs = boussinesq.patch_matrix_offsets(*patches.all_offsets(), patches.width, patches.height, E, nu)
     k0 = list(offsets).index(0)
     C[k0] -= hs
     t4 = time.perf_counter()
