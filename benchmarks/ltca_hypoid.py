@@ -69,8 +69,8 @@ def main(argv=None):
     args = ap.parse_args(argv)
 
     from hypoidlab.config import validate
+    from hypoidlab.contact.boussinesq import flank_influence
     from hypoidlab.contact.hypoid_ltca import HypoidLTCAModel, run_hypoid_ltca
-    from hypoidlab.contact.ltca import contact_compliance
     from hypoidlab.contact.separation import FlankSurface, PairGeometry
     from hypoidlab.io import read_artefact
     from hypoidlab.stages.hypoid_ltca import grid_of, member_compliance, placement_of
@@ -117,7 +117,7 @@ def main(argv=None):
                        placement_of(surfaces, "gear", side, z2))
     E, nu = float(blank["youngs_modulus"]), float(blank["poisson_ratio"])
     t0 = time.perf_counter()
-    contact = contact_compliance(cells, E, nu, E, nu, near=lt["contact_near"], order=lt["contact_order"])
+    contact = flank_influence(cells, E, nu, E, nu, order=lt["contact_order"], near=lt["contact_near"])
     out["contact_compliance_time_s"] = time.perf_counter() - t0
 
     def make_model(backend="compiled"):

@@ -42,7 +42,8 @@ def part(name, quick):
 
 def main():
     from hypoidlab.config import validate
-    from hypoidlab.contact.ltca import LTCAModel, MemberCompliance, contact_compliance, roll_loop
+    from hypoidlab.contact.boussinesq import flank_influence
+    from hypoidlab.contact.ltca import LTCAModel, MemberCompliance, roll_loop
     from hypoidlab.contact.separation import PairGeometry, spur_placements
     from hypoidlab.geometry.spur import flank_grid, grid_start_radius, load_case, tooth_outline
 
@@ -77,8 +78,8 @@ def main():
 
     def model():
         geo = PairGeometry(grids["pinion"], grids["gear"], pin, gear)
-        contact = contact_compliance(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E,
-                                     pair.gear.nu, near=lt_p["contact_near"], order=lt_p["contact_order"])
+        contact = flank_influence(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E, pair.gear.nu,
+                                  order=lt_p["contact_order"], near=lt_p["contact_near"])
         return LTCAModel(geo, comp["pinion"], comp["gear"], contact, n_pairs=lt_p["n_pairs"],
                          phi2_ref=ref, cutoff=lt_p["separation_cutoff"],
                          subsamples=tuple(lt_p["cell_samples"]))

@@ -37,7 +37,7 @@ spur:
     separation_cutoff: 2.0e-05
     cell_samples: [7, 1]
     single_pair_stiffness: true
-    contact_near: 2
+    contact_near: 3
     contact_order: 6
     reference_pinion_speed: 104.71975511965977
   verify:
@@ -123,7 +123,7 @@ hypoid:
     side: drive
     separation_cutoff: 3.0e-05
     contact_refinement: 1
-    contact_near: 2
+    contact_near: 3
     contact_order: 6
     single_pair: false
     kkt_tolerance: 1.0e-08

@@ -119,8 +119,6 @@ def test_skewed_grid_cells_at_their_true_positions_and_areas():
     """On a skewed plane grid the cells keep the true area and the half-space influence between
     distant cells is the point-force value K/r at the true distance r (developed coordinates that
     ignore the skew put a node three rows and columns away at the wrong distance)."""
-    from hypoidlab.contact.ltca import contact_compliance
-
     for gamma in (90.0, 60.0):
         g = _skewed_grid(gamma)
         cells = bq.flank_cells(g)
@@ -137,12 +135,35 @@ def test_skewed_grid_cells_at_their_true_positions_and_areas():
         for i, j in ((0, P.shape[0] - 1), (40, 40 + 3 * 11 + 3), (40 + 3 * 11, 40 + 3)):
             x, y = cells.offsets(i, j)
             assert np.hypot(x, y) == pytest.approx(np.linalg.norm(P[j] - P[i]), rel=1e-12)
-        C = contact_compliance(g, E, NU, E, NU, near=2, order=6)
+        C = bq.flank_influence(g, E, NU, E, NU, order=6, near=3)
         K = bq.compliance_factor(E, NU, E, NU)
         far = np.linalg.norm(P[0] - P[-1])
         assert C[0, -1] == pytest.approx(K / far, rel=2e-3)
         assert np.allclose(C, C.T) and np.linalg.eigvalsh(C).min() > 0
 
+
+
+def test_touching_cells_of_a_skewed_grid_averaged_whatever_their_grid_indices():
+    """At a u–v angle of 45° a cell of the next face row touches cells up to 3 profile steps
+    away; every touching pair must get the displacement averaged over the receiving cell (the
+    window is physical distance, not grid steps), which a fine quadrature reproduces."""
+    g = _skewed_grid(45.0)
+    cells = bq.flank_cells(g)
+    C = bq.flank_influence(g, E, NU, E, NU, order=8, near=3)
+    X, Y = cells.all_offsets()
+    w, h = cells.width, cells.height
+    touching = ((np.abs(X) < 1.5 * np.maximum(w[:, None], w[None, :]))
+                & (np.abs(Y) < 1.5 * np.maximum(h[:, None], h[None, :])))
+    nu_, nv_ = g.shape
+    iu = np.arange(w.size) // nv_
+    far_index = touching & (np.abs(iu[:, None] - iu[None, :]) >= 3)
+    assert far_index.any()  # the case the grid-step window missed
+    rows, cols = np.nonzero(touching)
+    ref = bq.patch_mean_integral(0.0, 0.0, w[rows], h[rows], X[rows, cols], Y[rows, cols], w[cols], h[cols], 16)
+    A = np.zeros_like(C)
+    A[rows, cols] = bq.compliance_factor(E, NU, E, NU) * ref / (w[cols] * h[cols])
+    A = 0.5 * (A + A.T)
+    np.testing.assert_allclose(C[rows, cols], A[rows, cols], rtol=2e-3)
 
 def test_bad_material_raises():
     with pytest.raises(ValueError, match="nu1"):

@@ -12,6 +12,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from hypoidlab.contact.boussinesq import flank_influence
 from hypoidlab.contact.hypoid_ltca import (
     EDGES,
     FlankBoundary,
@@ -22,7 +23,7 @@ from hypoidlab.contact.hypoid_ltca import (
     run_hypoid_ltca,
     tooth_sense,
 )
-from hypoidlab.contact.ltca import MemberCompliance, contact_compliance
+from hypoidlab.contact.ltca import MemberCompliance
 from hypoidlab.contact.separation import MemberPlacement, PairGeometry, axis_rotation, spur_placements
 from hypoidlab.geometry.grid import FlankGrid, rotation_matrix
 from hypoidlab.geometry.spur import flank_grid, grid_start_radius, load_case
@@ -68,7 +69,7 @@ def _model(spur, rebody=False, frame=None, n_pairs=3, scale=2e-11):
     pin2 = MemberPlacement(frame @ pin.axis, frame @ pin.centre, frame @ mount, pin.z)
     gear2 = MemberPlacement(frame @ gear.axis, frame @ gear.centre, frame @ gear.mount, gear.z)
     geo = PairGeometry(gp, gg, pin2, gear2)
-    contact = contact_compliance(gp, E, NU, E, NU, near=1, order=4)
+    contact = flank_influence(gp, E, NU, E, NU, order=4, near=1.5)
     return HypoidLTCAModel(geo, cp, _kernel(gg, scale), contact, n_pairs=n_pairs, phi2_ref=phi2_ref)
 
 
@@ -431,7 +432,7 @@ def test_refined_contact_cells_on_the_fe_grid(spur, base):
     scale = 2e-11
     cells = FlankSurface(gp).resample(2)
     geo = PairGeometry(cells, gg, pin, gear)
-    contact = contact_compliance(cells, E, NU, E, NU, near=2, order=4)
+    contact = flank_influence(cells, E, NU, E, NU, order=4, near=3)
     model = HypoidLTCAModel(geo, _kernel(gp, scale), _kernel(gg, scale), contact, n_pairs=3,
                             phi2_ref=phi2_ref)
     nv_f, nv_c = cells.v.size, gp.v.size

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from hypoidlab.contact.boussinesq import compliance_factor
-from hypoidlab.contact.ltca import LTCAModel, MemberCompliance, contact_compliance, roll_loop
+from hypoidlab.contact.boussinesq import compliance_factor, flank_influence
+from hypoidlab.contact.ltca import LTCAModel, MemberCompliance, roll_loop
 from hypoidlab.contact.separation import PairGeometry, spur_placements
 from hypoidlab.contact.solver import solve_load_distribution
 from hypoidlab.geometry.grid import FlankGrid, tributary_area
@@ -111,7 +111,7 @@ def test_hertz_line_contact():
     pos = np.stack(np.broadcast_arrays(x[:, None], 0 * x[:, None] + 0 * zz[None], zz[None]), -1)
     grid = FlankGrid(pos, np.tile([0.0, 1.0, 0.0], (*pos.shape[:2], 1)), tributary_area(pos),
                      np.zeros(pos.shape[:2]), np.zeros(pos.shape[:2]), x, zz)
-    C = contact_compliance(grid, E, nu, E, nu, near=3)
+    C = flank_influence(grid, E, nu, E, nu, order=6, near=3)
     s = np.repeat(x**2 / (2 * R), zz.size)
     sol = solve_load_distribution(C, s, np.ones(s.size), w * L)
     p = sol.p.reshape(x.size, zz.size)
@@ -130,8 +130,8 @@ def test_hertz_line_contact():
 def spur_run(pair):
     grids = grids_of(pair, 17, 4)
     N = 17 * 4
-    contact = contact_compliance(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E,
-                                 pair.gear.nu, near=1, order=3)
+    contact = flank_influence(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E,
+                              pair.gear.nu, order=3, near=1.5)
     model = spur_model(pair, grids, beam_compliance(grids["pinion"], pair.pinion.rf),
                        beam_compliance(grids["gear"], pair.gear.rf), contact)
     assert contact.shape == (N, N)
@@ -194,7 +194,7 @@ def test_stage_writes_valid_meshing(tmp_path, pair):
         parts.append(bc.to_dataset(prefix=f"{tag}_"))
     write_artefact(xr.merge(parts), tmp_path / "compliance.nc", title="c", stage="test",
                    kind="spur_compliance")
-    params = {"loads": [300, 100], "n_roll": 8, "cycles": 1, "contact_near": 1, "contact_order": 2}
+    params = {"loads": [300, 100], "n_roll": 8, "cycles": 1, "contact_near": 1.5, "contact_order": 2}
     rc = main(["spur-ltca", "--params", json.dumps(params), "--geometry", str(tmp_path / "geometry.nc"),
                "--compliance", str(tmp_path / "compliance.nc"), "--out", str(tmp_path / "meshing.nc")])
     assert rc == 0
@@ -216,8 +216,8 @@ def test_cutoff_does_not_change_the_answer(pair):
     """A tiny cut-off leaves out cells that close under load; the post-solve penetration check
     must add them back, giving the same θ and forces as a generous cut-off."""
     grids = grids_of(pair, 15, 4)
-    contact = contact_compliance(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E,
-                                 pair.gear.nu, near=1, order=2)
+    contact = flank_influence(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E,
+                              pair.gear.nu, order=2, near=1.5)
     cp = beam_compliance(grids["pinion"], pair.pinion.rf)
     cg = beam_compliance(grids["gear"], pair.gear.rf)
     torque = 300e3 * pair.gear.b * pair.gear.r
@@ -254,8 +254,8 @@ def test_tangent_stiffness_is_the_local_derivative(pair):
     """tvms_tangent = (dT/dθ)/λ_g² at each load: equal to a centred difference of the LTCA at
     T(1 ± 1e-4), at loads a decade apart (where a difference across the loads would not be)."""
     grids = grids_of(pair, 17, 4)
-    contact = contact_compliance(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E,
-                                 pair.gear.nu, near=1, order=3)
+    contact = flank_influence(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E,
+                              pair.gear.nu, order=3, near=1.5)
     model = spur_model(pair, grids, beam_compliance(grids["pinion"], pair.pinion.rf),
                        beam_compliance(grids["gear"], pair.gear.rf), contact)
     torques = 200e3 * pair.gear.b * pair.gear.r * np.array([0.02, 0.2, 2.0])

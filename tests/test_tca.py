@@ -150,8 +150,9 @@ def truck_ltca():
     point at mid working depth) on coarse grids, in the hypoid LTCA model with the half-space
     contact compliance only (no bulk compliance: rigid teeth, enough for the unloaded gap field
     and the light-load pattern)."""
+    from hypoidlab.contact.boussinesq import flank_influence
     from hypoidlab.contact.hypoid_ltca import HypoidLTCAModel
-    from hypoidlab.contact.ltca import MemberCompliance, contact_compliance
+    from hypoidlab.contact.ltca import MemberCompliance
     from hypoidlab.contact.separation import PairGeometry
 
     case = load_case(TRUCK)
@@ -168,7 +169,7 @@ def truck_ltca():
     n = gp.u.size * gp.v.size
     rigid = [MemberCompliance(np.array([0]), np.zeros((1, n, n)), g.u, g.v) for g in (gp, gg)]
     E, nu = 206e9, 0.3
-    model = HypoidLTCAModel(geo, *rigid, contact_compliance(gp, E, nu, E, nu, near=1, order=4),
+    model = HypoidLTCAModel(geo, *rigid, flank_influence(gp, E, nu, E, nu, order=4, near=1.5),
                             n_pairs=5, phi2_ref=0.0, cutoff=3e-5)
     return case, pair, d, model
 

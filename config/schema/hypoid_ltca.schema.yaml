@@ -42,11 +42,15 @@ properties:
     default: 1
     description: contact cells per pinion grid cell and direction; the cells are resampled from the flank spline, the bulk FE compliance (on the grid nodes) is interpolated at them, the half-space part is computed on them, so the contact patch resolution is decoupled from the FE load points (1)
   contact_near:
-    type: integer
-    minimum: 0
-    maximum: 6
-    default: 2
-    description: half-space compliance between cells at most this many grid steps apart is integrated over the receiving cell (1)
+    type: number
+    minimum: 1
+    maximum: 10
+    default: 3
+    description: >
+      half-space (Boussinesq) entries between cells whose centres are closer than this many
+      times the larger side of the two cells (physical distance, skewed grids included) are
+      averaged over the receiving cell with contact_order² Gauss points; farther entries use the
+      cell-centre value, within (side/distance)²/24 of the average (1)
   contact_order:
     type: integer
     minimum: 2

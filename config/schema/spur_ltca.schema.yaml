@@ -62,13 +62,15 @@ properties:
     default: true
     description: also solve each pair alone at the same torque to get the single-pair stiffness
   contact_near:
-    type: integer
-    minimum: 0
+    type: number
+    minimum: 1
     maximum: 10
-    default: 2
+    default: 3
     description: >
-      half-space (Boussinesq) entries between cells at most this many grid steps apart are
-      averaged over the receiving cell; farther entries use the cell-centre value (1)
+      half-space (Boussinesq) entries between cells whose centres are closer than this many
+      times the larger side of the two cells (physical distance, skewed grids included) are
+      averaged over the receiving cell with contact_order² Gauss points; farther entries use the
+      cell-centre value, within (side/distance)²/24 of the average (1)
   contact_order:
     type: integer
     minimum: 1

@@ -123,32 +123,52 @@ def patch_matrix_offsets(X, Y, dx, dy, E1: float, nu1: float, E2: float = np.inf
     Entry (i, j) is the normal displacement averaged over rectangle i due to a uniform pressure
     of total force 1 N over rectangle j; ``X[i, j], Y[i, j]`` (n, n) is the centre of rectangle j
     relative to that of rectangle i in i's tangent frame, ``dx, dy`` (n,) the sides (rectangles
-    with parallel sides). By Betti's reciprocal theorem the exact matrix is symmetric. The
-    average over rectangle i is integrated with an ``order``×``order`` Gauss–Legendre rule of
-    the closed-form displacement (continuous, so the rule converges) for pairs closer than 1.5
-    times the larger patch size in both directions, with a 3×3 rule for pairs closer than
-    ``near`` sizes (smooth integrand there); farther pairs take the displacement at the centre of
-    rectangle i, whose relative difference from the average is of order (size/distance)²/24
-    (< 0.5 % for square patches at near = 3). The result is symmetrised.
+    with parallel sides). By Betti's reciprocal theorem the exact matrix is symmetric. For pairs
+    whose centres are closer than ``near`` times the largest side of the two, the average over
+    rectangle i is integrated with an ``order``×``order`` Gauss–Legendre rule of the closed-form
+    displacement (continuous, so the rule converges); farther pairs take the displacement at the
+    centre of rectangle i, whose relative difference from the average is of order
+    (side/distance)²/24 (< 0.5 % at near = 3, whatever the aspect ratio of the cells: a window
+    in sides per direction would take the centre value of a long narrow cell from a neighbour a
+    few widths away). The window is in physical distance, so it holds on skewed grids whatever
+    the grid indices of the neighbouring cells. The result is symmetrised.
     """
     X, Y = np.asarray(X, float), np.asarray(Y, float)
     n = X.shape[0]
+    dx, dy = _sides(dx, dy, n)
+    out = np.empty((n, n))
+    for r in range(0, n, _BLOCK):
+        out[r:r + _BLOCK] = _patch_rows(X[r:r + _BLOCK], Y[r:r + _BLOCK], dx[r:r + _BLOCK], dy[r:r + _BLOCK],
+                                        dx, dy, order, near)
+    return _scaled_symmetric(out, dx, dy, E1, nu1, E2, nu2)
+
+
+#: rows per block of the N × N half-space matrices (temporaries of _BLOCK × N, not N × N)
+_BLOCK = 512
+
+
+def _sides(dx, dy, n: int):
     dx = np.broadcast_to(np.asarray(dx, float), (n,))
     dy = np.broadcast_to(np.asarray(dy, float), (n,))
     if np.any(dx <= 0) or np.any(dy <= 0):
         raise ValueError("patch_matrix: patch sides dx, dy must be > 0 m")
-    k = compliance_factor(E1, nu1, E2, nu2)
+    return dx, dy
+
+
+def _patch_rows(X, Y, dx_rows, dy_rows, dx, dy, order: int, near: float) -> np.ndarray:
+    """Rows of :func:`patch_matrix_offsets` before the factor K/(dx dy): receiving rectangles
+    (``dx_rows``, ``dy_rows``), every source rectangle (``dx``, ``dy``) at offsets ``X, Y``."""
     out = rectangle_integral(0.0, 0.0, X, Y, dx[None, :], dy[None, :])
-    gap_x = np.abs(X) / np.maximum(dx[:, None], dx[None, :])
-    gap_y = np.abs(Y) / np.maximum(dy[:, None], dy[None, :])
-    close = (gap_x < near) & (gap_y < near)
-    touching = (gap_x < 1.5) & (gap_y < 1.5)
-    # adjacent/overlapping pairs: order×order; the rest of the near ones: 3×3 (smooth integrand)
-    for mask, n_gauss in ((touching, order), (close & ~touching, min(order, 3))):
-        rows, cols = np.nonzero(mask)
-        out[rows, cols] = patch_mean_integral(0.0, 0.0, dx[rows], dy[rows], X[rows, cols], Y[rows, cols],
-                                              dx[cols], dy[cols], n_gauss)
-    out *= k / (dx * dy)[None, :]
+    size = np.maximum(np.maximum(dx_rows, dy_rows)[:, None], np.maximum(dx, dy)[None, :])
+    rows, cols = np.nonzero(np.hypot(X, Y) < near * size)
+    out[rows, cols] = patch_mean_integral(0.0, 0.0, dx_rows[rows], dy_rows[rows], X[rows, cols],
+                                          Y[rows, cols], dx[cols], dy[cols], order)
+    return out
+
+
+def _scaled_symmetric(out, dx, dy, E1, nu1, E2, nu2) -> np.ndarray:
+    """K · integral / (source area), symmetrised (Betti)."""
+    out *= compliance_factor(E1, nu1, E2, nu2) / (dx * dy)[None, :]
     return 0.5 * (out + out.T)
 
 
@@ -222,12 +242,22 @@ def flank_cells(grid) -> FlankCells:
 
 
 def flank_influence(grid, E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0,
-                    order: int = PATCH_GAUSS_ORDER) -> np.ndarray:
+                    order: int = PATCH_GAUSS_ORDER, near: float = 3.0) -> np.ndarray:
     """Half-space compliance between the cells of one flank grid (N×N, m/N, N = nu·nv).
 
-    Cells of :func:`flank_cells` (node order = C order of the (nu, nv) grid); the entries are
-    patch-to-patch averages (:func:`patch_matrix_offsets`). With both moduli this is the local
-    contact compliance of a contacting pair; with E2 = inf, that of one member alone.
+    Cells of :func:`flank_cells` (node order = C order of the (nu, nv) grid), each other cell at
+    its position projected on the receiving cell's tangent plane; the entries are the
+    patch-to-patch averages of :func:`patch_matrix_offsets` (cell averages for centres closer
+    than ``near`` times the larger side of the two), computed in row blocks. With both moduli
+    this is the local contact compliance of a contacting pair (the LTCA's contact matrix); with
+    E2 = inf, that of one member alone.
     """
     cells = flank_cells(grid)
-    return patch_matrix_offsets(*cells.all_offsets(), cells.width, cells.height, E1, nu1, E2, nu2, order)
+    n = cells.width.size
+    dx, dy = _sides(cells.width, cells.height, n)
+    out = np.empty((n, n))
+    every = np.arange(n)
+    for r in range(0, n, _BLOCK):
+        X, Y = cells.offsets(every[r:r + _BLOCK, None], every[None, :])
+        out[r:r + _BLOCK] = _patch_rows(X, Y, dx[r:r + _BLOCK], dy[r:r + _BLOCK], dx, dy, order, near)
+    return _scaled_symmetric(out, dx, dy, E1, nu1, E2, nu2)

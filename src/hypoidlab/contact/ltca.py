@@ -51,7 +51,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .boussinesq import compliance_factor, flank_cells, patch_mean_integral, rectangle_integral
 from .separation import MemberPlacement, PairGap, PairGeometry, closure_field
 from .solver import LoadSolution, SolverError, solve_load_distribution
 
@@ -110,45 +109,6 @@ def bilinear_weights(ug: np.ndarray, vg: np.ndarray, u: np.ndarray, v: np.ndarra
     idx = np.stack([iu * nv + iv, (iu + du) * nv + iv, iu * nv + iv + dv, (iu + du) * nv + iv + dv], axis=-1)
     w = np.stack([(1 - fu) * (1 - fv), fu * (1 - fv), (1 - fu) * fv, fu * fv], axis=-1)
     return idx, w
-
-
-def contact_compliance(grid, E1: float, nu1: float, E2: float, nu2: float, near: int = 2,
-                       order: int = 6) -> np.ndarray:
-    """Half-space compliance of both bodies between the cells of one flank grid (N×N, m/N).
-
-    Cells are the rectangles of :func:`hypoidlab.contact.boussinesq.flank_cells`, at their
-    positions in each receiving cell's tangent frame (skewed grids included). Entries between
-    cells at most ``near`` grid steps apart in both directions are the displacement averaged
-    over the receiving cell (``order``² Gauss–Legendre points); farther entries use the
-    displacement at the receiving cell's centre, where the integrand is smooth (relative
-    difference O((cell/distance)²/24)). Symmetrised. Formulas: Johnson, Contact Mechanics (1985)
-    §3.2 (see :mod:`hypoidlab.contact.boussinesq`).
-    """
-    cells = flank_cells(grid)
-    w, h = cells.width, cells.height
-    n = w.size
-    nu_, nv_ = grid.shape
-    k = compliance_factor(E1, nu1, E2, nu2)
-    area = w * h
-    C = np.empty((n, n))
-    every = np.arange(n)
-    for r in range(0, n, 512):  # row blocks: temporaries of 512 × N, not N × N
-        q = every[r:r + 512, None]
-        X, Y = cells.offsets(q, every[None, :])
-        C[r:r + 512] = k * rectangle_integral(0.0, 0.0, X, Y, w[None, :], h[None, :]) / area[None, :]
-    iu, iv = np.divmod(every, nv_)
-    di, dj = np.meshgrid(np.arange(-near, near + 1), np.arange(-near, near + 1), indexing="ij")
-    ii = (iu[:, None] + di.ravel()[None, :])
-    jj = (iv[:, None] + dj.ravel()[None, :])
-    ok = (ii >= 0) & (ii < nu_) & (jj >= 0) & (jj < nv_)
-    rows = np.repeat(every[:, None], ii.shape[1], axis=1)[ok]
-    cols = (ii * nv_ + jj)[ok]
-    X, Y = cells.offsets(rows, cols)
-    acc = patch_mean_integral(0.0, 0.0, w[rows], h[rows], X, Y, w[cols], h[cols], order)
-    C[rows, cols] = k * acc / area[cols]
-    C += C.T
-    C *= 0.5
-    return C
 
 
 # ---------------------------------------------------------------------------------------------

@@ -104,8 +104,8 @@ def boundary_from(surfaces_ds, pair, side: str):
 
 
 def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
+    from ..contact.boussinesq import flank_influence
     from ..contact.hypoid_ltca import HypoidLTCAModel
-    from ..contact.ltca import contact_compliance
     from ..contact.separation import FlankSurface, PairGeometry
 
     side = params["side"]
@@ -118,8 +118,7 @@ def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
     # compliance stays on the grid's nodes and is interpolated bilinearly at the cells
     cells = FlankSurface(gp).resample(params["contact_refinement"])
     geo = PairGeometry(cells, gg, pp, pg)
-    contact = contact_compliance(cells, E, nu, E, nu, near=params["contact_near"],
-                                 order=params["contact_order"])
+    contact = flank_influence(cells, E, nu, E, nu, order=params["contact_order"], near=params["contact_near"])
     model = HypoidLTCAModel(geo, cp, cg, contact, n_pairs=params["n_pairs"], phi2_ref=0.0,
                             cutoff=params["separation_cutoff"])
     fe = {"pinion_fe_dof": int(vp.attrs.get("dof", 0)), "gear_fe_dof": int(vg.attrs.get("dof", 0))}

@@ -47,7 +47,8 @@ def _member_compliance(ds, tag, grid):
 
 def build_model(geometry_ds, compliance_ds, params):
     """(LTCAModel, SpurPair) from the two input artefacts and the validated parameters."""
-    from ..contact.ltca import LTCAModel, contact_compliance
+    from ..contact.boussinesq import flank_influence
+    from ..contact.ltca import LTCAModel
     from ..contact.separation import PairGeometry, spur_placements
     from ..geometry.spur import load_grids, load_pair
 
@@ -57,8 +58,8 @@ def build_model(geometry_ds, compliance_ds, params):
     cg = _member_compliance(compliance_ds, "gear", grids["gear"])
     pin_place, gear_place, phi2_ref = spur_placements(pair.a_w, pair.pinion.z, pair.gear.z)
     geo = PairGeometry(grids["pinion"], grids["gear"], pin_place, gear_place)
-    contact = contact_compliance(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E, pair.gear.nu,
-                                 near=params["contact_near"], order=params["contact_order"])
+    contact = flank_influence(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E, pair.gear.nu,
+                              order=params["contact_order"], near=params["contact_near"])
     model = LTCAModel(geo, cp, cg, contact, n_pairs=params["n_pairs"], phi2_ref=phi2_ref,
                       cutoff=params["separation_cutoff"], subsamples=tuple(params["cell_samples"]))
     return model, pair
