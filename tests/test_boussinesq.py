@@ -154,12 +154,12 @@ def test_touching_cells_of_a_skewed_grid_averaged_whatever_their_grid_indices():
     w, h = cells.width, cells.height
     touching = ((np.abs(X) < 1.5 * np.maximum(w[:, None], w[None, :]))
                 & (np.abs(Y) < 1.5 * np.maximum(h[:, None], h[None, :])))
-    nu_, nv_ = g.shape
-    iu = np.arange(w.size) // nv_
+    iu = np.arange(w.size) // g.shape[1]
     far_index = touching & (np.abs(iu[:, None] - iu[None, :]) >= 3)
     assert far_index.any()  # the case the grid-step window missed
     rows, cols = np.nonzero(touching)
-    ref = bq.patch_mean_integral(0.0, 0.0, w[rows], h[rows], X[rows, cols], Y[rows, cols], w[cols], h[cols], 16)
+    ref = bq.patch_mean_integral(0.0, 0.0, w[rows], h[rows], X[rows, cols], Y[rows, cols], w[cols], h[cols],
+                                 16)
     A = np.zeros_like(C)
     A[rows, cols] = bq.compliance_factor(E, NU, E, NU) * ref / (w[cols] * h[cols])
     A = 0.5 * (A + A.T)
