@@ -14,6 +14,12 @@ def schema_dir(tmp_path, monkeypatch):
         "properties:\n"
         "  module: {type: number, exclusiveMinimum: 0}\n"
         "  alpha: {type: number, minimum: 10, maximum: 35, default: 20}\n"
+        "  orders:\n"
+        "    type: array\n"
+        "    items:\n"
+        "      anyOf:\n"
+        "        - {type: integer, minimum: 0, maximum: 32}\n"
+        "        - {type: string, enum: [selected]}\n"
     )
     monkeypatch.setenv("HYPOIDLAB_SCHEMA_DIR", str(tmp_path))
     return tmp_path
@@ -33,6 +39,12 @@ def test_negative_and_missing_named(schema_dir):
         validate({"module": -3.0}, "demo")
     with pytest.raises(ConfigError, match="'module' is a required property"):
         validate({}, "demo")
+
+
+def test_alternatives_named(schema_dir):
+    with pytest.raises(ConfigError, match=r"key 'orders.1'.*allowed: integer >= 0 <= 32; or string one of "
+                                          r"\['selected'\]"):
+        validate({"module": 3.0, "orders": [2, "x"]}, "demo")
 
 
 def test_wrong_type_named(schema_dir):

@@ -132,6 +132,16 @@ def test_bad_layout_raises(pinion_case):
         spec_from_params({"n_teeth": 4})
 
 
+def test_bad_material_raises_before_assembly():
+    hm = fe.extrude_blocks([fe.rectangle_block(0.1, 0.01, 2, 1)], np.linspace(0.0, 0.01, 3))
+    clamp = fe.boundary_facets_where(hm.mesh, lambda p: np.abs(p[0]) < 1e-12)
+    for bad, match in (({"E": 0.0}, "Young's modulus E .* got 0.0"), ({"E": np.nan}, "got nan"),
+                       ({"nu": 0.5}, r"Poisson's ratio nu .*\(-1, 0.5\), got 0.5")):
+        kw = {"E": E, "nu": NU, **bad}
+        with pytest.raises(ValueError, match=match):
+            fe.elastic_model(hm, kw["E"], kw["nu"], clamp)
+
+
 def test_grid_off_the_loaded_flank_raises(pinion_case):
     g, left, right, _ = pinion_case
     coast = spur.flank_grid(g, "coast", 5, 3)

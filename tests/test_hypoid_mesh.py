@@ -318,9 +318,25 @@ def test_stage_writes_complete_artefact(tmp_path):
         xr.Dataset({"tvms": (("load", "roll"), np.stack([0.5 * tvms, f * tvms]), {"units": "N m-1"})},
                    coords={"load": [1000.0, 2000.0], "roll": roll},
                    attrs={"hypoidlab_kind": "meshing"}).to_netcdf(tmp_path / f"m_{name}.nc")
+
+    def relabel(src, name, **attrs):  # the same FE numbers under another member / mesh level
+        d = read_artefact(src)
+        d.attrs.update(attrs)
+        d.to_netcdf(tmp_path / name)
+        return str(tmp_path / name)
+
+    gear = relabel(out_c, "cg.nc", member="gear")
+    pin_ref = relabel(out, "cp_ref.nc", refinement=1.5)
+    gear_ref = relabel(out_c, "cg_ref.nc", member="gear", refinement=1.5)
     ver = ["hypoid-verify", "--params", '{"load": 2000}', "--compliance-pinion", str(out),
-           "--compliance-pinion-refined", str(out), "--compliance-gear", str(out_c),
-           "--compliance-gear-refined", str(out_c), "--meshing", str(tmp_path / "m_base.nc")]
+           "--compliance-pinion-refined", pin_ref, "--compliance-gear", gear,
+           "--compliance-gear-refined", gear_ref, "--meshing", str(tmp_path / "m_base.nc")]
+    # a pinion artefact given as the gear, a "refined" level that is not finer: refused
+    for swap in ((gear, str(out_c)), (pin_ref, str(out))):
+        wrong = [swap[1] if a == swap[0] else a for a in ver]
+        assert main([*wrong, "--meshing-refined", str(tmp_path / "m_refined.nc"),
+                     "--out", str(tmp_path / "bad.nc")]) == 2
+        assert not (tmp_path / "bad.nc").exists()
     assert main([*ver, "--meshing-refined", str(tmp_path / "m_refined.nc"),
                  "--out", str(tmp_path / "v.nc")]) == 0
     v = read_artefact(tmp_path / "v.nc", kind="hypoid_verification")

@@ -25,16 +25,29 @@ def _dataset():
 
 
 def test_roundtrip_carries_provenance(tmp_path):
+    (tmp_path / "x").mkdir()
+    (tmp_path / "x" / "in.nc").write_bytes(b"abc")
     path = write_artefact(_dataset(), tmp_path / "a.nc", title="t", stage="unit",
-                          config_section={"b": 1, "a": [1, 2]}, inputs=["x/in.nc"], kind="demo")
+                          config_section={"b": 1, "a": [1, 2]}, inputs=[tmp_path / "x" / "in.nc"],
+                          kind="demo")
     ds = read_artefact(path, kind="demo")
     assert ds.attrs["Conventions"] == "CF-1.10"
     assert ds.attrs["hypoidlab_version"] == __version__
     assert ds.attrs["hypoidlab_config_sha256"] == config_hash({"a": [1, 2], "b": 1})
     assert json.loads(ds.attrs["hypoidlab_inputs"]) == ["in.nc"]
+    # sha256("abc"), FIPS 180-2 appendix B.1
+    assert json.loads(ds.attrs["hypoidlab_inputs_sha256"]) == [
+        "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"]
     np.testing.assert_array_equal(ds["tvms"].values, _dataset()["tvms"].values)
     with pytest.raises(ArtefactError, match="expected a 'meshing' artefact"):
         read_artefact(path, kind="meshing")
+
+
+def test_missing_input_is_refused_and_nothing_written(tmp_path):
+    with pytest.raises(ArtefactError, match=r"input files not found: .*gone\.nc"):
+        write_artefact(_dataset(), tmp_path / "out" / "a.nc", title="t", stage="unit",
+                       inputs=[tmp_path / "gone.nc"])
+    assert not (tmp_path / "out").exists()
 
 
 def test_missing_units_is_refused_and_nothing_written(tmp_path):

@@ -59,9 +59,8 @@ def load_yaml(path: str | Path) -> dict:
     return data
 
 
-def _describe(error: jsonschema.ValidationError, where: str) -> str:
-    key = ".".join(str(p) for p in error.absolute_path) or "(top level)"
-    s = error.schema if isinstance(error.schema, dict) else {}
+def _range(s: Mapping) -> list[str]:
+    """The bounds, enum and type of one schema, as short phrases."""
     rng = []
     if "minimum" in s:
         rng.append(f">= {s['minimum']}")
@@ -73,9 +72,23 @@ def _describe(error: jsonschema.ValidationError, where: str) -> str:
         rng.append(f"< {s['exclusiveMaximum']}")
     if "enum" in s:
         rng.append(f"one of {s['enum']}")
+    if "const" in s:
+        rng.append(repr(s["const"]))
+    return rng
+
+
+def _describe(error: jsonschema.ValidationError, where: str) -> str:
+    key = ".".join(str(p) for p in error.absolute_path) or "(top level)"
+    s = error.schema if isinstance(error.schema, dict) else {}
+    rng = _range(s)
     if "type" in s and error.validator == "type":
         rng.append(f"type {s['type']}")
-    allowed = f" (allowed: {', '.join(rng)})" if rng else ""
+    sep = ", "
+    if error.validator in ("anyOf", "oneOf"):  # each alternative with its type and range
+        sep = "; or "
+        rng += [" ".join([str(alt.get("type", "")), *_range(alt)]).strip()
+                for alt in s.get(error.validator, []) if isinstance(alt, Mapping)]
+    allowed = f" (allowed: {sep.join(rng)})" if rng else ""
     return f"{where}: key '{key}': {error.message}{allowed}"
 
 

@@ -4,10 +4,10 @@ Every artefact is a CF-1.10 netCDF-4 file written through :func:`write_artefact`
 
 * every data variable and coordinate carries ``units`` (UDUNITS) and ``long_name``;
 * global attributes hold title, source, history, references and provenance (package version,
-  git commit, sha256 of the stage's config section, names of the input artefacts);
+  git commit, sha256 of the stage's config section, names and sha256 of the input files);
 * zlib level 4 compression;
-* atomic: written to a temporary file in the target folder, then renamed, so an interrupted
-  stage never leaves a file that looks valid;
+* atomic: written to a temporary file in the target folder, flushed to disk, then renamed, so
+  an interrupted stage never leaves a file that looks valid;
 * deterministic: no time stamps, sorted attributes, so the same inputs give the same numbers.
 """
 
@@ -41,6 +41,15 @@ def config_hash(section: Mapping | None) -> str:
 
 
 @functools.lru_cache(maxsize=1)
+def file_sha256(path: str | os.PathLike) -> str:
+    """sha256 of a file's bytes (read in 1 MiB blocks)."""
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
 def git_commit() -> str:
     """Commit of the project the package runs from (``src/hypoidlab`` of a git checkout), with
     ``-dirty`` when its ``src/`` differs from that commit; ``"unknown"`` outside such a checkout
@@ -90,6 +99,10 @@ def write_artefact(
     """
     path = Path(path)
     check_metadata(ds)
+    inputs = [Path(p) for p in inputs]
+    missing = [str(p) for p in inputs if not p.is_file()]
+    if missing:
+        raise ArtefactError(f"write_artefact: input files not found: {', '.join(missing)}")
     ds = ds.copy()
     attrs = dict(ds.attrs)
     attrs.update(
@@ -103,7 +116,8 @@ def write_artefact(
         hypoidlab_stage=stage,
         hypoidlab_config_sha256=config_hash(config_section),
         hypoidlab_config=json.dumps(config_section or {}, sort_keys=True, default=str),
-        hypoidlab_inputs=json.dumps([Path(p).name for p in inputs]),
+        hypoidlab_inputs=json.dumps([p.name for p in inputs]),
+        hypoidlab_inputs_sha256=json.dumps([file_sha256(p) for p in inputs]),
         hypoidlab_kind=kind,
     )
     ds.attrs = dict(sorted(attrs.items()))
@@ -118,8 +132,10 @@ def write_artefact(
 def write_atomic(path: str | os.PathLike, write: Callable[[str], None]) -> Path:
     """Create ``path`` by ``write(tmp)`` on a temporary file in the same folder, then rename.
 
-    A failed or interrupted write leaves no file at ``path`` (the temporary file is removed), so
-    nothing half-written ever looks like a valid output. The file gets mode 0644."""
+    A failed or interrupted write leaves no file at ``path`` (the temporary file is removed; a
+    process killed outright leaves only the hidden ``.<name>.*.tmp``), so nothing half-written
+    ever looks like a valid output. The data are flushed to disk (fsync) before the rename. The
+    file gets mode 0644."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -127,6 +143,8 @@ def write_atomic(path: str | os.PathLike, write: Callable[[str], None]) -> Path:
     try:
         write(tmp)
         os.chmod(tmp, 0o644)  # mkstemp creates 0600; outputs are ordinary readable files
+        with open(tmp, "rb") as fh:  # on disk before the rename makes it visible
+            os.fsync(fh.fileno())
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

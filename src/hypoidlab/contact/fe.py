@@ -458,6 +458,10 @@ def elastic_model(hexmesh: HexMesh, E: float, nu: float, clamped_facets: np.ndar
                   element: str = "hex27", solver: str = "auto") -> ElasticModel:
     """Assemble K (linear isotropic elasticity), clamp the DOF of ``clamped_facets``, factorise
     once (PARDISO sparse Cholesky, mtype 2, or SuperLU LU)."""
+    if not (np.isfinite(E) and E > 0):
+        raise ValueError(f"elastic model: Young's modulus E must be a finite value > 0 Pa, got {E}")
+    if not -1.0 < nu < 0.5:
+        raise ValueError(f"elastic model: Poisson's ratio nu must lie in (-1, 0.5), got {nu}")
     solver = available_solver(solver)
     if element not in ELEMENTS:
         raise ValueError(f"element must be one of {sorted(ELEMENTS)}, got {element!r}")
@@ -731,27 +735,38 @@ def flank_operator(sm: SectorModel, grid, tooth: int, a_s: float, a_z: float, in
     return sp.csr_matrix(L), _patches(sn, pos[:, 2], s_max, 0.5 * sm.face_width, a_s, a_z)
 
 
-def _fe_influence(sm: SectorModel, grid, offsets, a_s: float, a_z: float, intorder: int, chunk: int,
-                  say=None):
-    """C_FE[o] = L_oᵀ K⁻¹ L_0 for the requested tooth offsets, and the patch rectangles."""
+def block_influence(operator, solve, offsets, chunk: int, say=None):
+    """FE influence blocks C[o] = L_oᵀ K⁻¹ L_0 (m/N) for the tooth ``offsets``.
+
+    ``operator(o)`` returns (L_o, patches): the load/read-out operator of the flank of tooth
+    offset o (DOF × flank nodes) and the load patches; ``solve(F)`` returns K⁻¹ F for a dense
+    block of right-hand sides. The load cases (columns of L_0) are solved in blocks of ``chunk``
+    so the dense displacements never exceed DOF × chunk. Returns (C, patches of tooth 0, solve
+    time, the rest of the time) in s."""
     say = say or (lambda i, msg: None)
     t1 = time.perf_counter()
-    L0, rects = flank_operator(sm, grid, 0, a_s, a_z, intorder)
-    ops = {int(o): (L0 if o == 0 else flank_operator(sm, grid, int(o), a_s, a_z, intorder)[0]).T.tocsr()
-           for o in offsets}
+    L0, patches = operator(0)
+    ops = {int(o): (L0 if o == 0 else operator(int(o))[0]).T.tocsr() for o in offsets}
     n = L0.shape[1]
     L0c = L0.tocsc()
     C = np.empty((len(offsets), n, n))
     t_solve = 0.0
-    for j0 in range(0, n, chunk):  # block solves of ``chunk`` load cases keep memory bounded
+    for j0 in range(0, n, chunk):
         cols = slice(j0, min(n, j0 + chunk))
         ts = time.perf_counter()
-        U = sm.model.solve(L0c[:, cols].toarray())
+        U = solve(L0c[:, cols].toarray())
         t_solve += time.perf_counter() - ts
         for k, o in enumerate(offsets):
             C[k][:, cols] = ops[int(o)] @ U
         say(2, f"solved load cases {cols.stop}/{n}")
-    return C, rects, t_solve, time.perf_counter() - t1 - t_solve
+    return C, patches, t_solve, time.perf_counter() - t1 - t_solve
+
+
+def _fe_influence(sm: SectorModel, grid, offsets, a_s: float, a_z: float, intorder: int, chunk: int,
+                  say=None):
+    """:func:`block_influence` of a spur sector model (patch rectangles of tooth 0)."""
+    return block_influence(lambda o: flank_operator(sm, grid, o, a_s, a_z, intorder), sm.model.solve,
+                           offsets, chunk, say)
 
 
 def compliance_for_grid(left: np.ndarray, right: np.ndarray, grid, *, z: int, face_width: float,

@@ -70,6 +70,7 @@ from .fe import (
     BulkCompliance,
     ElasticModel,
     HexMesh,
+    block_influence,
     check_jacobian,
     elastic_model,
     facet_quadrature,
@@ -768,23 +769,10 @@ def support_facets(sector: HypoidSector, clamp_cut_faces: bool = True) -> np.nda
 
 def _influence(sector: HypoidSector, model: ElasticModel, drive, offsets, a_s: float, a_z: float,
                intorder: int, chunk: int = 128):
-    """FE blocks C[o] = L_oᵀ K⁻¹ L_0 (m/N, no near-field removal) for ``offsets``, the clipped patch
-    rectangles of tooth 0 and the solve time (s). Load cases are solved in blocks of ``chunk``
-    columns, so the dense displacements never exceed ndof × chunk."""
-    L0, rects = flank_operator(sector, model, drive, 0, a_s, a_z, intorder)
-    ops = {int(o): (L0 if o == 0 else flank_operator(sector, model, drive, int(o), a_s, a_z,
-                                                     intorder)[0]).T.tocsr() for o in offsets}
-    n = L0.shape[1]
-    L0c = L0.tocsc()
-    C = np.empty((len(offsets), n, n))
-    t_solve = 0.0
-    for j0 in range(0, n, chunk):
-        cols = slice(j0, min(n, j0 + chunk))
-        ts = time.perf_counter()
-        U = model.solve(L0c[:, cols].toarray())
-        t_solve += time.perf_counter() - ts
-        for k, o in enumerate(offsets):
-            C[k][:, cols] = ops[int(o)] @ U
+    """FE blocks C[o] (m/N, no near-field removal) of :func:`hypoidlab.contact.fe.block_influence`
+    for ``offsets``, the clipped patch rectangles of tooth 0 and the solve time (s)."""
+    C, rects, t_solve, _ = block_influence(
+        lambda o: flank_operator(sector, model, drive, o, a_s, a_z, intorder), model.solve, offsets, chunk)
     return C, rects, t_solve
 
 

@@ -180,8 +180,9 @@ def run(args):
     mesh = validate_meshing(read_artefact(args.meshing, kind=KIND), source=str(args.meshing))
     fourier.check_params(params, mesh.sizes["roll"])
     ds = build_dataset(mesh, params)
+    # the tables first: a complete netCDF artefact implies its tables were written
+    write_csv(coefficient_table(ds, "tvms"), args.tvms_csv)
+    write_csv(coefficient_table(ds, "lte"), args.lte_csv)
     write_artefact(ds, args.out, title="Fourier series of mesh stiffness and loaded transmission error",
                    stage="fourier", config_section=params, inputs=[args.meshing],
                    references=REFERENCES, kind="fourier")
-    write_csv(coefficient_table(ds, "tvms"), args.tvms_csv)
-    write_csv(coefficient_table(ds, "lte"), args.lte_csv)

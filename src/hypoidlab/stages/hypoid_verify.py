@@ -82,11 +82,23 @@ def run(args):
     load = float(params["load"])
     comp = {}
     for m in MEMBERS:
+        geometry = {}
         for lev, suffix in zip(LEVELS, ("", "_refined")):
             path = getattr(args, f"compliance_{m}{suffix}")
-            comp[m, lev] = compliance_numbers(read_artefact(path, kind="hypoid-compliance"), path)
+            ds = read_artefact(path, kind="hypoid-compliance")
+            if ds.attrs.get("member") != m:
+                raise ArtefactError(f"{path}: passed as the {m} compliance, but it is the "
+                                    f"{ds.attrs.get('member', '?')}'s")
+            geometry[lev] = (ds.attrs.get("geometry_sha256"), float(ds.attrs.get("refinement", np.nan)))
+            comp[m, lev] = compliance_numbers(ds, path)
             if comp[m, lev]["full_ring"] != comp[m, "base"]["full_ring"]:
                 raise ArtefactError(f"{path}: the {m} is a full ring on one level and a sector on the other")
+        if geometry["base"][0] != geometry["refined"][0]:
+            raise ArtefactError(f"the {m} compliances of the two mesh levels were computed on different "
+                                "flank grids (geometry_sha256 differs): rerun both from the same surfaces")
+        if not geometry["refined"][1] > geometry["base"][1]:
+            raise ArtefactError(f"the refined {m} compliance has mesh refinement {geometry['refined'][1]}, "
+                                f"not above the base one's {geometry['base'][1]}")
     offs = comp["pinion", "base"]["offset"]
     for key, c in comp.items():
         if not np.array_equal(c["offset"], offs):
