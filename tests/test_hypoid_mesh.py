@@ -253,7 +253,7 @@ def test_straight_bevel_tooth_is_a_cantilever_on_an_elastic_foundation():
     assert fe > bending + shear  # the foundation is not rigid
 
 
-def test_stage_writes_complete_artefact(tmp_path):
+def test_stage_writes_complete_artefact(tmp_path, capsys):
     import xarray as xr
 
     from hypoidlab.cli import main
@@ -309,9 +309,15 @@ def test_stage_writes_complete_artefact(tmp_path):
            str(tmp_path / "x.nc")]
     assert main(bad) == 2
     assert not (tmp_path / "x.nc").exists()
+    # the LTCA stage reads a compliance only as the member it was computed for
+    from hypoidlab.io import ArtefactError
+    from hypoidlab.stages.hypoid_ltca import member_compliance
+
+    with pytest.raises(ArtefactError, match="passed as the gear compliance, but the artefact is the pinion"):
+        member_compliance(ds, "gear", drive)
     # the verification stage on these artefacts (the ring as the "pinion", the coast-loaded ring
-    # as the "gear", each as its own refined level) and two synthetic meshing artefacts whose
-    # TVMS at 2000 N m differ by a known factor
+    # relabelled as the "gear", each relabelled as its own refined level) and two synthetic meshing
+    # artefacts whose TVMS at 2000 N m differ by a known factor
     roll = np.linspace(0, 1, 8, endpoint=False)
     tvms = 7e8 * (1 + 0.1 * np.cos(2 * np.pi * roll))
     for name, f in (("base", 1.0), ("refined", 0.98), ("far", 0.95)):
@@ -332,10 +338,12 @@ def test_stage_writes_complete_artefact(tmp_path):
            "--compliance-pinion-refined", pin_ref, "--compliance-gear", gear,
            "--compliance-gear-refined", gear_ref, "--meshing", str(tmp_path / "m_base.nc")]
     # a pinion artefact given as the gear, a "refined" level that is not finer: refused
-    for swap in ((gear, str(out_c)), (pin_ref, str(out))):
+    for swap, message in (((gear, str(out_c)), "passed as the gear compliance, but it is the pinion's"),
+                          ((pin_ref, str(out)), "refined pinion compliance has mesh refinement 1.0")):
         wrong = [swap[1] if a == swap[0] else a for a in ver]
         assert main([*wrong, "--meshing-refined", str(tmp_path / "m_refined.nc"),
                      "--out", str(tmp_path / "bad.nc")]) == 2
+        assert message in capsys.readouterr().err
         assert not (tmp_path / "bad.nc").exists()
     assert main([*ver, "--meshing-refined", str(tmp_path / "m_refined.nc"),
                  "--out", str(tmp_path / "v.nc")]) == 0

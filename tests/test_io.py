@@ -43,6 +43,16 @@ def test_roundtrip_carries_provenance(tmp_path):
         read_artefact(path, kind="meshing")
 
 
+def test_input_hash_follows_the_file_content(tmp_path):
+    src = tmp_path / "in.nc"
+    shas = []
+    for k, text in enumerate((b"v1", b"v2")):  # the same path rewritten between two writes
+        src.write_bytes(text)
+        out = write_artefact(_dataset(), tmp_path / f"o{k}.nc", title="t", stage="unit", inputs=[src])
+        shas.append(json.loads(read_artefact(out).attrs["hypoidlab_inputs_sha256"])[0])
+    assert shas == [hashlib.sha256(b"v1").hexdigest(), hashlib.sha256(b"v2").hexdigest()]
+
+
 def test_missing_input_is_refused_and_nothing_written(tmp_path):
     with pytest.raises(ArtefactError, match=r"input files not found: .*gone\.nc"):
         write_artefact(_dataset(), tmp_path / "out" / "a.nc", title="t", stage="unit",

@@ -43,14 +43,15 @@ properties:
     description: contact cells per pinion grid cell and direction; the cells are resampled from the flank spline, the bulk FE compliance (on the grid nodes) is interpolated at them, the half-space part is computed on them, so the contact patch resolution is decoupled from the FE load points (1)
   contact_near:
     type: number
-    minimum: 1
+    minimum: 1.5
     maximum: 10
     default: 3
     description: >
       half-space (Boussinesq) entries between cells whose centres are closer than this many
       times the larger side of the two cells (physical distance, skewed grids included) are
       averaged over the receiving cell with contact_order² Gauss points; farther entries use the
-      cell-centre value, within (side/distance)²/24 of the average (1)
+      cell-centre value, within about (side/distance)²/12 of the average (< 1 % at 3; below
+      1.5 touching diagonal neighbours would take the centre value) (1)
   contact_order:
     type: integer
     minimum: 2

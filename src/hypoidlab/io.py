@@ -40,7 +40,6 @@ def config_hash(section: Mapping | None) -> str:
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
-@functools.lru_cache(maxsize=1)
 def file_sha256(path: str | os.PathLike) -> str:
     """sha256 of a file's bytes (read in 1 MiB blocks)."""
     h = hashlib.sha256()
@@ -50,6 +49,7 @@ def file_sha256(path: str | os.PathLike) -> str:
     return h.hexdigest()
 
 
+@functools.lru_cache(maxsize=1)
 def git_commit() -> str:
     """Commit of the project the package runs from (``src/hypoidlab`` of a git checkout), with
     ``-dirty`` when its ``src/`` differs from that commit; ``"unknown"`` outside such a checkout

@@ -127,11 +127,13 @@ def patch_matrix_offsets(X, Y, dx, dy, E1: float, nu1: float, E2: float = np.inf
     whose centres are closer than ``near`` times the largest side of the two, the average over
     rectangle i is integrated with an ``order``×``order`` Gauss–Legendre rule of the closed-form
     displacement (continuous, so the rule converges); farther pairs take the displacement at the
-    centre of rectangle i, whose relative difference from the average is of order
-    (side/distance)²/24 (< 0.5 % at near = 3, whatever the aspect ratio of the cells: a window
-    in sides per direction would take the centre value of a long narrow cell from a neighbour a
-    few widths away). The window is in physical distance, so it holds on skewed grids whatever
-    the grid indices of the neighbouring cells. The result is symmetrised.
+    centre of rectangle i, whose relative difference from the average is about
+    (side/distance)²/24 for square cells and up to twice that along the long side of a narrow
+    one (measured: ≤ 0.5 % square, ≤ 1 % at aspect 10, near = 3; a window in sides per
+    direction would take the centre value of a long narrow cell from a neighbour a few widths
+    away). ``near`` below √2 lets touching diagonal neighbours take the centre value. The window
+    is in physical distance, so it holds on skewed grids whatever the grid indices of the
+    neighbouring cells. The result is symmetrised.
     """
     X, Y = np.asarray(X, float), np.asarray(Y, float)
     n = X.shape[0]

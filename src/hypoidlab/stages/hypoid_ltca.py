@@ -60,9 +60,9 @@ def member_compliance(ds, member: str, grid):
     """MemberCompliance from a compliance artefact (variable ``[prefix]bulk_compliance``)."""
     from ..contact.ltca import MemberCompliance
 
-    if ds.attrs.get("member", member) != member:
+    if ds.attrs.get("member") != member:
         raise ArtefactError(f"passed as the {member} compliance, but the artefact is the "
-                            f"{ds.attrs['member']}'s")
+                            f"{ds.attrs.get('member', '(no member attribute)')}'s")
     names = [n for n in ds.data_vars if str(n).endswith("bulk_compliance")]
     if not names:
         raise ArtefactError(f"{member} compliance artefact has no '*bulk_compliance' variable")
