@@ -11,7 +11,7 @@ CORES  ?= 2
 PIP_VERSION        := 26.3
 SETUPTOOLS_VERSION := 80.9.0
 
-.PHONY: study quick test lint clean venv
+.PHONY: study quick summary test lint clean venv
 
 venv: $(STAMP)
 
@@ -34,8 +34,13 @@ study: $(STAMP)
 quick: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/quick.yaml
 
+# the numbers the docs quote, read back from results/ (or RESULTS=...)
+RESULTS ?= results
+summary: $(STAMP)
+	$(BIN)/python scripts/study_summary.py $(RESULTS)
+
 lint: $(STAMP)
-	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks scripts
 
 test: $(STAMP) lint
 	$(BIN)/python -m pytest

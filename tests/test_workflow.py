@@ -78,6 +78,28 @@ def test_quick_study_produces_every_stage(study):
 
 
 
+
+def test_study_summary_reads_the_quick_results(study):
+    """scripts/study_summary.py (the numbers the docs quote) runs on a study's results and prints
+    what the artefacts hold; the skipped hypoid FE check of the quick config is reported."""
+    work, _ = study
+    out = work / QUICK_RESULTS
+    run = subprocess.run([sys.executable, str(work / "scripts" / "study_summary.py"), str(out)],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-4000:]
+    from hypoidlab.io import read_artefact
+
+    mesh = read_artefact(out / "hypoid" / "meshing.nc")
+    ratios = " | ".join(f"{x:.3f}" for x in mesh["contact_ratio"].values)
+    assert f"| contact ratio | {ratios} |" in run.stdout
+    assert "verification.nc; skipped" in run.stdout  # hypoid.verify is off in the quick config
+    for section in ("## Spur verification", "## Fourier orders", "## Dynamics",
+                    "backlash_L30_Oselected.nc up:"):
+        assert section in run.stdout, section
+    missing = subprocess.run([sys.executable, str(work / "scripts" / "study_summary.py"),
+                              str(work / "nowhere")], capture_output=True, text=True, timeout=60)
+    assert missing.returncode == 2 and "no results folder" in missing.stderr
+
 def test_dynamics_notebook_standalone_finds_what_the_workflow_passed(study, monkeypatch):
     """Run standalone, 04_dynamics discovers its inputs from the gathered artefacts: the same
     loads, orders, files and figure names as the parameters the workflow injected."""
