@@ -41,19 +41,21 @@ def pct(v) -> str:
     return f"{100 * v:+.1f}"
 
 
-def load(path: Path, kind: str):
+def section(title: str, path: Path, kind: str):
+    """The artefact at ``path`` under a heading, or None (reported) when it cannot be read."""
     try:
-        return read_artefact(path, kind=kind)
+        ds = read_artefact(path, kind=kind)
     except ArtefactError as exc:
-        print(f"({exc}; skipped)")
+        print(f"\n## {title}: {exc}; skipped")
         return None
+    print(f"\n## {title} ({path})")
+    return ds
 
 
 def spur(res: Path) -> None:
-    v = load(res / "spur" / "verification.nc", "spur_verification")
+    v = section("Spur verification", res / "spur" / "verification.nc", "spur_verification")
     if v is None:
         return
-    print(f"\n## Spur verification ({res / 'spur' / 'verification.nc'})")
     for k in ("fe_mean_mesh_stiffness", "pem_mean_mesh_stiffness", "pem_mean_mesh_stiffness_coupled",
               "fe_refined_mean_mesh_stiffness"):
         print(f"{k}: {float(v[k]) / 1e6:.1f} MN/m")
@@ -66,11 +68,10 @@ def spur(res: Path) -> None:
 
 
 def hypoid_ltca(res: Path) -> None:
-    ds = load(res / "hypoid" / "meshing.nc", "meshing")
+    ds = section("Hypoid LTCA", res / "hypoid" / "meshing.nc", "meshing")
     if ds is None:
         return
     loads = ds["load"].values
-    print(f"\n## Hypoid LTCA ({res / 'hypoid' / 'meshing.nc'})")
     print("| gear torque (N m) | " + " | ".join(f"{x:g}" for x in loads) + " |")
     ced = ds["ced"].values
     pair = ds["ced_contact_pair_discrepancy"].values
@@ -114,10 +115,9 @@ def hypoid_ltca(res: Path) -> None:
 
 
 def hypoid_verify(res: Path) -> None:
-    v = load(res / "hypoid" / "verification.nc", "hypoid_verification")
+    v = section("Hypoid FE checks", res / "hypoid" / "verification.nc", "hypoid_verification")
     if v is None:
         return
-    print(f"\n## Hypoid FE checks ({res / 'hypoid' / 'verification.nc'})")
     print(f"TVMS at {float(v['verify_load']):g} N m base → refined: {float(v['tvms_mean'][0]) / 1e8:.3f} → "
           f"{float(v['tvms_mean'][1]) / 1e8:.3f}e8 N/m; change mean / min / max (%) "
           + " / ".join(f"{100 * float(v[f'tvms_{k}_change']):+.2f}" for k in ("mean", "min", "max")))
@@ -127,10 +127,9 @@ def hypoid_verify(res: Path) -> None:
 
 
 def fourier(res: Path) -> None:
-    ds = load(res / "fourier" / "coefficients.nc", "fourier")
+    ds = section("Fourier orders", res / "fourier" / "coefficients.nc", "fourier")
     if ds is None:
         return
-    print(f"\n## Fourier orders ({res / 'fourier' / 'coefficients.nc'})")
     orders = list(ds["order"].values)
     for q in ("tvms", "lte", "ute"):
         n = ds[f"{q}_selected_order"].values

@@ -92,7 +92,7 @@ def test_study_summary_reads_the_quick_results(study):
     mesh = read_artefact(out / "hypoid" / "meshing.nc")
     ratios = " | ".join(f"{x:.3f}" for x in mesh["contact_ratio"].values)
     assert f"| contact ratio | {ratios} |" in run.stdout
-    assert "verification.nc; skipped" in run.stdout  # hypoid.verify is off in the quick config
+    assert "## Hypoid FE checks: artefact not found" in run.stdout  # hypoid.verify is off in quick
     for section in ("## Spur verification", "## Fourier orders", "## Dynamics",
                     "backlash_L30_Oselected.nc up:"):
         assert section in run.stdout, section
