@@ -129,13 +129,16 @@ def test_skewed_grid_cells_at_their_true_positions_and_areas():
         assert (cells.width * cells.height).sum() == pytest.approx(g.area.sum(), rel=1e-12)
         P = g.position.reshape(-1, 3)
         every = np.arange(P.shape[0])
-        X, Y = cells.all_offsets(block=7)  # row blocks equal the whole broadcast
-        whole = cells.offsets(every[:, None], every[None, :])
-        np.testing.assert_array_equal(np.stack([X, Y]), np.stack(whole))
         for i, j in ((0, P.shape[0] - 1), (40, 40 + 3 * 11 + 3), (40 + 3 * 11, 40 + 3)):
             x, y = cells.offsets(i, j)
             assert np.hypot(x, y) == pytest.approx(np.linalg.norm(P[j] - P[i]), rel=1e-12)
         C = bq.flank_influence(g, E, NU, E, NU, order=6, near=3)
+        # row blocks equal the whole matrix at once
+        np.testing.assert_array_equal(cells.influence(E, NU, E, NU, 6, 3, block=7),
+                                      cells.influence(E, NU, E, NU, 6, 3, block=every.size))
+        X, Y = cells.offsets(every[:, None], every[None, :])
+        whole = bq.patch_matrix_offsets(X, Y, cells.width, cells.height, E, NU, E, NU, 6, 3)
+        np.testing.assert_array_equal(C, whole)
         K = bq.compliance_factor(E, NU, E, NU)
         far = np.linalg.norm(P[0] - P[-1])
         assert C[0, -1] == pytest.approx(K / far, rel=2e-3)
@@ -150,7 +153,8 @@ def test_touching_cells_of_a_skewed_grid_averaged_whatever_their_grid_indices():
     g = _skewed_grid(45.0)
     cells = bq.flank_cells(g)
     C = bq.flank_influence(g, E, NU, E, NU, order=8, near=3)
-    X, Y = cells.all_offsets()
+    every = np.arange(cells.width.size)
+    X, Y = cells.offsets(every[:, None], every[None, :])
     w, h = cells.width, cells.height
     touching = ((np.abs(X) < 1.5 * np.maximum(w[:, None], w[None, :]))
                 & (np.abs(Y) < 1.5 * np.maximum(h[:, None], h[None, :])))

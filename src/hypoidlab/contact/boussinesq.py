@@ -145,7 +145,7 @@ def patch_matrix_offsets(X, Y, dx, dy, E1: float, nu1: float, E2: float = np.inf
     return _scaled_symmetric(out, dx, dy, E1, nu1, E2, nu2)
 
 
-#: rows per block of the N × N half-space matrices (temporaries of _BLOCK × N, not N × N)
+#: rows per block of the N × N half-space matrices of given offsets (temporaries of _BLOCK × N)
 _BLOCK = 512
 
 
@@ -221,15 +221,21 @@ class FlankCells:
         broadcast)."""
         return self.relative(self.position[i], self.e_s[i], self.e_t[i], j)
 
-    def all_offsets(self, block: int = 512) -> tuple[np.ndarray, np.ndarray]:
-        """(X, Y) (N, N): every cell in the frame of every cell, in row blocks (temporaries of
-        block × N × 3, not N × N × 3)."""
+    def influence(self, E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0,
+                  order: int = PATCH_GAUSS_ORDER, near: float = 3.0, block: int = 512) -> np.ndarray:
+        """Half-space compliance between the cells (N×N, m/N): the patch-to-patch averages of
+        :func:`patch_matrix_offsets` (cell averages for centres closer than ``near`` times the
+        larger side of the two), every other cell at its position projected on the receiving
+        cell's tangent plane, computed in row blocks of ``block`` (temporaries of block × N, the
+        N × N offsets never held)."""
         n = self.width.size
-        X, Y = np.empty((n, n)), np.empty((n, n))
+        dx, dy = _sides(self.width, self.height, n)
+        out = np.empty((n, n))
         every = np.arange(n)
         for r in range(0, n, block):
-            X[r:r + block], Y[r:r + block] = self.offsets(every[r:r + block, None], every[None, :])
-        return X, Y
+            X, Y = self.offsets(every[r:r + block, None], every[None, :])
+            out[r:r + block] = _patch_rows(X, Y, dx[r:r + block], dy[r:r + block], dx, dy, order, near)
+        return _scaled_symmetric(out, dx, dy, E1, nu1, E2, nu2)
 
 
 def flank_cells(grid) -> FlankCells:
@@ -245,21 +251,9 @@ def flank_cells(grid) -> FlankCells:
 
 def flank_influence(grid, E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0,
                     order: int = PATCH_GAUSS_ORDER, near: float = 3.0) -> np.ndarray:
-    """Half-space compliance between the cells of one flank grid (N×N, m/N, N = nu·nv).
-
-    Cells of :func:`flank_cells` (node order = C order of the (nu, nv) grid), each other cell at
-    its position projected on the receiving cell's tangent plane; the entries are the
-    patch-to-patch averages of :func:`patch_matrix_offsets` (cell averages for centres closer
-    than ``near`` times the larger side of the two), computed in row blocks. With both moduli
-    this is the local contact compliance of a contacting pair (the LTCA's contact matrix); with
-    E2 = inf, that of one member alone.
+    """Half-space compliance between the cells of one flank grid (N×N, m/N, N = nu·nv):
+    :meth:`FlankCells.influence` of :func:`flank_cells` (node order = C order of the (nu, nv)
+    grid). With both moduli this is the local contact compliance of a contacting pair (the LTCA's
+    contact matrix); with E2 = inf, that of one member alone.
     """
-    cells = flank_cells(grid)
-    n = cells.width.size
-    dx, dy = _sides(cells.width, cells.height, n)
-    out = np.empty((n, n))
-    every = np.arange(n)
-    for r in range(0, n, _BLOCK):
-        X, Y = cells.offsets(every[r:r + _BLOCK, None], every[None, :])
-        out[r:r + _BLOCK] = _patch_rows(X, Y, dx[r:r + _BLOCK], dy[r:r + _BLOCK], dx, dy, order, near)
-    return _scaled_symmetric(out, dx, dy, E1, nu1, E2, nu2)
+    return flank_cells(grid).influence(E1, nu1, E2, nu2, order, near)

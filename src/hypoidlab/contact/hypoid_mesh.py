@@ -42,7 +42,7 @@ segment into a cantilevered arc far softer than the closed ring. Toe and heel fa
 Compliance: assembly, clamping, LU factorisation, facet load quadrature and the near-field
 removal are those of :mod:`hypoidlab.contact.fe` (``elastic_model``, ``facet_quadrature``,
 ``facets_by_nodes``, :class:`~hypoidlab.contact.fe.BulkCompliance`) and
-:func:`hypoidlab.contact.boussinesq.patch_matrix_offsets`. Only the load patch differs: the flank
+:meth:`hypoidlab.contact.boussinesq.FlankCells.influence`. Only the load patch differs: the flank
 is not developable, so patch j is the set of flank points whose coordinates in the tangent plane of
 node j (e_s along the grid's u, e_t = n × e_s) satisfy |s| ≤ a_s, |t| ≤ a_z; the rectangle is
 clipped at the mesh flank's edges (tip, toe, heel, root) and seen, for the half-space, at its
@@ -842,7 +842,7 @@ def hypoid_compliance(drive, coast, *, z_teeth: int, support: Support, E: float,
     centre = (drive.position.reshape(-1, 3) + (0.5 * (s_lo + s_hi))[:, None] * es
               + (0.5 * (t_lo + t_hi))[:, None] * et)
     patches = boussinesq.FlankCells(centre, es, et, s_hi - s_lo, t_hi - t_lo)
-    hs = boussinesq.patch_matrix_offsets(*patches.all_offsets(), patches.width, patches.height, E, nu)
+    hs = patches.influence(E, nu)
     k0 = list(offsets).index(0)
     C[k0] -= hs
     t4 = time.perf_counter()
