@@ -16,6 +16,7 @@ import ast
 import importlib
 import importlib.util
 import pkgutil
+import signal
 import sys
 
 from . import __version__, stages
@@ -72,7 +73,19 @@ def build_parser(stage: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+def _raise_system_exit(signum, frame):
+    raise SystemExit(128 + signum)
+
+
+def exit_cleanly_on_sigterm() -> None:
+    """Turn SIGTERM (Snakemake cancelling a job, a cluster scheduler's time limit) into
+    ``SystemExit(143)``, so that unwinding runs the clean-up of :func:`hypoidlab.io.write_atomic`
+    (its temporary file is removed) instead of the process dying with the file left behind."""
+    signal.signal(signal.SIGTERM, _raise_system_exit)
+
+
 def main(argv: list[str] | None = None) -> int:
+    exit_cleanly_on_sigterm()
     argv = sys.argv[1:] if argv is None else list(argv)
     stage = next((a for a in argv if not a.startswith("-")), None)
     args = build_parser(stage if stage in _stage_modules() else None).parse_args(argv)

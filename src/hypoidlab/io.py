@@ -132,10 +132,11 @@ def write_artefact(
 def write_atomic(path: str | os.PathLike, write: Callable[[str], None]) -> Path:
     """Create ``path`` by ``write(tmp)`` on a temporary file in the same folder, then rename.
 
-    A failed or interrupted write leaves no file at ``path`` (the temporary file is removed; a
-    process killed outright leaves only the hidden ``.<name>.*.tmp``), so nothing half-written
-    ever looks like a valid output. The data are flushed to disk (fsync) before the rename. The
-    file gets mode 0644."""
+    A failed or interrupted write leaves no file at ``path``: the temporary file is removed on
+    any exception, SIGTERM included (the CLI turns it into ``SystemExit``,
+    :func:`hypoidlab.cli.exit_cleanly_on_sigterm`); only a process killed outright (SIGKILL, power
+    loss) leaves the hidden ``.<name>.*.tmp``. Nothing half-written ever looks like a valid
+    output. The data are flushed to disk (fsync) before the rename. The file gets mode 0644."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
