@@ -8,57 +8,26 @@
 # same_run_as_order = n (an input function on the fourier checkpoint).
 # Each sweep runs for the loads of config dynamics.sweeps.<sweep>.loads (default: the dynamics
 # loads; the regime map: the lowest).
-from hypoidlab.dynamics.sweep_grid import check_sweeps
-from hypoidlab.plotting.names import dynamics_figure_names
+from hypoidlab.dynamics.plan import check_dynamics_config, dynamics_loads, meshing_source, sweep_loads
+from hypoidlab.plotting.names import (DYNAMICS_SWEEPS, LOAD_PATTERN, ORDER_PATTERN, dynamics_artefact_name,
+                                      dynamics_chunk_name, dynamics_figure_names)
 
 DYN = config["dynamics"]
-DYN_SOURCE = config["fourier"].get("meshing", "hypoid")
+DYN_SOURCE = meshing_source(config)
 DYN_MESHING = f"{R}/{DYN_SOURCE}/meshing.nc"
 DYN_FOURIER = f"{R}/fourier/coefficients.nc"
-DYN_LOADS = [f"{float(v):g}" for v in DYN["loads"][DYN_SOURCE]]
-DYN_SWEEPS = DYN["sweeps"]
-if DYN_SOURCE == "hypoid":  # each dynamics load needs its LTCA and Fourier fit
-    _ltca_loads = [f"{float(v):g}" for v in config["hypoid"]["ltca"]["loads"]]
-    if any(v not in _ltca_loads for v in DYN_LOADS):
-        raise WorkflowError(f"config dynamics.loads.hypoid: {[v for v in DYN_LOADS if v not in _ltca_loads]} "
-                            f"not in hypoid.ltca.loads (allowed: {_ltca_loads})")
-for _where, _orders in [*((f"sweeps.{s}.orders", v["orders"]) for s, v in DYN_SWEEPS.items()),
-                        ("response.order", [DYN["response"]["order"]])]:
-    _bad = [o for o in _orders if str(o) != "selected" and int(o) > config["fourier"]["max_order"]]
-    if _bad:
-        raise WorkflowError(f"config dynamics.{_where}: orders {_bad} exceed fourier.max_order = "
-                            f"{config['fourier']['max_order']} (allowed: 1..{config['fourier']['max_order']} "
-                            "or 'selected')")
-try:  # every sweep range increasing, no more chunks than points: before any job
-    check_sweeps(DYN_SWEEPS)
+try:  # loads, orders, sweep ranges and chunks, sweep loads: before any job
+    check_dynamics_config(config)
 except ConfigError as exc:
     raise WorkflowError(str(exc)) from None
+DYN_LOADS = dynamics_loads(config)
+DYN_SWEEPS = DYN["sweeps"]
 DYN_CODE = src("dynamics/model.py", "dynamics/integrator.py", "dynamics/sweep.py", "dynamics/sweep_grid.py",
                "dynamics/__init__.py", "meshing.py", "stages/dynamics_sweep.py")
 
 
 def dyn_orders(sweep):
     return [str(o) for o in DYN_SWEEPS[sweep]["orders"]]
-
-
-def dyn_sweep_loads(sweep):
-    """Loads of a sweep, config dynamics.sweeps.<sweep>.loads: 'all' (default; the regime map:
-    'lowest') = the dynamics loads, 'lowest' = the lightest of them, or a list: with the hypoid
-    source any load of hypoid.ltca.loads (each has its Fourier fit), with the spur source one of
-    the dynamics loads (the spur LTCA loads are per face width)."""
-    choice = DYN_SWEEPS[sweep].get("loads", "lowest" if sweep == "regime" else "all")
-    if choice == "all":
-        return DYN_LOADS
-    if choice == "lowest":
-        return [min(DYN_LOADS, key=float)]
-    allowed = ([f"{float(v):g}" for v in config["hypoid"]["ltca"]["loads"]] if DYN_SOURCE == "hypoid"
-               else DYN_LOADS)
-    chosen = [f"{float(v):g}" for v in choice]
-    missing = [v for v in chosen if v not in allowed]
-    if missing:
-        where = "hypoid.ltca.loads" if DYN_SOURCE == "hypoid" else f"dynamics.loads.{DYN_SOURCE}"
-        raise ValueError(f"config dynamics.sweeps.{sweep}.loads: {missing} not in {where} (allowed: {allowed})")
-    return chosen
 
 
 def dyn_run_order(wildcards):
@@ -77,17 +46,18 @@ def dyn_run_order(wildcards):
 def dyn_chunks(wildcards):
     n = DYN_SWEEPS[wildcards.sweep]["chunks"]
     order = dyn_run_order(wildcards)
-    return [f"{R}/dynamics/chunks/{wildcards.sweep}_L{wildcards.load}_O{order}_c{c}.nc"
+    return [f"{R}/dynamics/chunks/{dynamics_chunk_name(wildcards.sweep, wildcards.load, order, c)}"
             for c in range(n)]
 
 
 DYN_SWEEP_FILES = {
-    sweep: {(load, order): f"{R}/dynamics/{sweep}_L{load}_O{order}.nc"
-            for load in dyn_sweep_loads(sweep) for order in dyn_orders(sweep)}
-    for sweep in ("omega", "damping", "backlash", "regime")
+    sweep: {(load, order): f"{R}/dynamics/{dynamics_artefact_name(sweep, load, order)}"
+            for load in sweep_loads(config, sweep) for order in dyn_orders(sweep)}
+    for sweep in DYNAMICS_SWEEPS
 }
 DYN_RESPONSE_ORDER = str(DYN["response"]["order"])
-DYN_RESPONSE_FILES = {load: f"{R}/dynamics/response_L{load}_O{DYN_RESPONSE_ORDER}.nc" for load in DYN_LOADS}
+DYN_RESPONSE_FILES = {load: f"{R}/dynamics/{dynamics_artefact_name('response', load, DYN_RESPONSE_ORDER)}"
+                      for load in DYN_LOADS}
 
 
 DYN_FIGURES = dynamics_figure_names(DYN["response"]["omega_h"], dyn_orders("omega"))
@@ -102,9 +72,9 @@ def dyn_caption(name):
 
 
 wildcard_constraints:
-    sweep="omega|damping|backlash|regime",
-    load=r"[0-9.e+]+",
-    order=r"[0-9]+|selected",
+    sweep="|".join(DYNAMICS_SWEEPS),
+    load=LOAD_PATTERN,
+    order=ORDER_PATTERN,
     chunk=r"[0-9]+",
 
 
@@ -115,7 +85,7 @@ rule dynamics_sweep:
         schema=schema("dynamics"),
         code=DYN_CODE,
     output:
-        f"{R}/dynamics/chunks/{{sweep}}_L{{load}}_O{{order}}_c{{chunk}}.nc",
+        f"{R}/dynamics/chunks/{dynamics_chunk_name('{sweep}', '{load}', '{order}', '{chunk}')}",
     params:
         p=lambda w: params_json("dynamics", keys=stage_keys("dynamics_sweep"),
                                 sweeps={w.sweep: DYN_SWEEPS[w.sweep]}),
@@ -135,7 +105,7 @@ rule dynamics_gather:
         schema=schema("dynamics"),
         code=src("dynamics/analysis.py", "stages/dynamics_gather.py", "stages/dynamics_sweep.py"),
     output:
-        f"{R}/dynamics/{{sweep}}_L{{load}}_O{{order}}.nc",
+        f"{R}/dynamics/{dynamics_artefact_name('{sweep}', '{load}', '{order}')}",
     params:
         p=params_json("dynamics", keys=stage_keys("dynamics_gather")),
     log:
@@ -155,7 +125,7 @@ rule dynamics_response:
         code=[*DYN_CODE, *src("dynamics/analysis.py", "stages/dynamics_response.py",
                               "stages/dynamics_gather.py")],
     output:
-        f"{R}/dynamics/response_L{{load}}_O{{order}}.nc",
+        f"{R}/dynamics/{dynamics_artefact_name('response', '{load}', '{order}')}",
     params:
         p=params_json("dynamics", keys=stage_keys("dynamics_response")),
     log:

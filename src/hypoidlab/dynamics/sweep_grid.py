@@ -1,5 +1,6 @@
 """The parameter grids of the dynamics sweeps and their cut into chunks (numpy only: the workflow
-checks every sweep of the config with :func:`check_sweeps` before any job)."""
+checks every sweep of the config with :func:`check_sweeps` before any job, through
+:func:`hypoidlab.dynamics.plan.check_dynamics_config`)."""
 
 from __future__ import annotations
 
@@ -38,3 +39,4 @@ def check_sweeps(sweeps: dict) -> None:
         except ConfigError as exc:
             reason = str(exc).removeprefix("dynamics: ")
             raise ConfigError(f"config dynamics.sweeps.{name}: {reason}") from exc
+

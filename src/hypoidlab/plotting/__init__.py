@@ -1,8 +1,9 @@
 """Figure functions used by the papermill notebooks (the notebooks compute nothing themselves).
 
 :mod:`hypoidlab.plotting.style` holds the shared paper style, :func:`save_figure` and
-:func:`notebook_path`; :mod:`hypoidlab.plotting.names` the figure file names the workflow
-declares; one module per figure group (``spur``, ...) builds the figures from artefact datasets.
+:func:`notebook_path`; :mod:`hypoidlab.plotting.names` the figure and dynamics artefact file
+names the workflow declares; one module per figure group (``spur``, ...) builds the figures from
+artefact datasets.
 The style names are imported on first use, so that :mod:`~hypoidlab.plotting.names` can be read
 without loading matplotlib (the workflow reads it on every run).
 """

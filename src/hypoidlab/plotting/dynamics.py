@@ -5,7 +5,6 @@ all quantities are dimensionless (x_n = δ/b_c, τ = ω_n t, frequencies in mesh
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -13,7 +12,7 @@ import numpy as np
 import xarray as xr
 from matplotlib.colors import BoundaryNorm, ListedColormap
 
-from .names import dynamics_figure_names
+from .names import DYNAMICS_SWEEPS, dynamics_figure_names, parse_dynamics_artefact
 from .style import COLOURS, DOUBLE_COLUMN
 
 PASS_STYLE = {"up": (COLOURS[0], "up (state carried)"), "down": (COLOURS[1], "down (state carried)"),
@@ -24,7 +23,6 @@ CLASS_NAMES = ("periodic", "quasi-periodic", "chaotic", "unbounded")
 
 #: line style per Fourier order of the LLE figure (colour: the load)
 ORDER_STYLES = ("-", "--", ":", "-.")
-SWEEPS = ("omega", "damping", "backlash", "regime")
 
 
 def _order_key(order: str):
@@ -33,16 +31,16 @@ def _order_key(order: str):
 
 def study_inputs(directory) -> dict:
     """The notebook parameters the workflow passes, found from the gathered artefacts in
-    ``directory`` (``results/dynamics``): for running the notebook standalone. Files are
-    ``{sweep}_L{load}_O{order}.nc`` and ``response_L{load}_O{order}.nc``; the responses must be of
+    ``directory`` (``results/dynamics``): for running the notebook standalone. Files are named by
+    :func:`~hypoidlab.plotting.names.dynamics_artefact_name` (as in the workflow); the responses must be of
     one Fourier order (else: which were found). Loads ascending, orders ascending, ``selected`` last."""
     directory = Path(directory)
-    pattern = re.compile(r"(?P<kind>[a-z]+)_L(?P<load>[0-9.e+]+)_O(?P<order>[0-9]+|selected)\.nc")
-    found = {kind: {} for kind in (*SWEEPS, "response")}
+    found = {kind: {} for kind in (*DYNAMICS_SWEEPS, "response")}
     for path in directory.glob("*.nc"):
-        m = pattern.fullmatch(path.name)
-        if m and m["kind"] in found:
-            found[m["kind"]][(m["load"], m["order"])] = str(path)
+        parsed = parse_dynamics_artefact(path.name)
+        if parsed:
+            kind, load, order = parsed
+            found[kind][(load, order)] = str(path)
     orders = {order for _, order in found["response"]}
     if len(orders) != 1:
         raise FileNotFoundError(f"{directory}: expected the responses of one Fourier order "

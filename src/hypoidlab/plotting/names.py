@@ -1,9 +1,43 @@
-"""File names of the study's figures, shared by the workflow (which declares them as outputs) and
-the notebooks (which write them). No matplotlib here: the workflow imports this on every run."""
+"""File names of the study's figures and dynamics artefacts, shared by the workflow (which
+declares them as outputs) and the notebooks (which write or find them). No matplotlib here: the
+workflow imports this on every run."""
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable
+
+#: the gathered sweeps of the dynamics stage, in the order of the notebook
+DYNAMICS_SWEEPS = ("omega", "damping", "backlash", "regime")
+#: patterns of the load (text of ``load_label``) and of the Fourier order in dynamics file names;
+#: also the workflow's wildcard constraints
+LOAD_PATTERN = r"[0-9.e+]+"
+ORDER_PATTERN = r"[0-9]+|selected"
+_DYNAMICS_ARTEFACT = re.compile(rf"(?P<kind>{'|'.join((*DYNAMICS_SWEEPS, 'response'))})"
+                                rf"_L(?P<load>{LOAD_PATTERN})_O(?P<order>{ORDER_PATTERN})\.nc")
+
+
+def load_label(load) -> str:
+    """A load (N m) as it appears in file names and workflow wildcards: ``f"{load:g}"``."""
+    return f"{float(load):g}"
+
+
+def dynamics_artefact_name(kind: str, load: str, order: str) -> str:
+    """File name of a gathered sweep (``kind`` one of :data:`DYNAMICS_SWEEPS`) or of a response
+    (``kind`` = ``response``): ``{kind}_L{load}_O{order}.nc``; ``load`` the text of
+    :func:`load_label` (or a wildcard such as ``{load}``), ``order`` an integer or ``selected``."""
+    return f"{kind}_L{load}_O{order}.nc"
+
+
+def dynamics_chunk_name(sweep: str, load: str, order: str, chunk) -> str:
+    """File name of one chunk of a sweep: ``{sweep}_L{load}_O{order}_c{chunk}.nc``."""
+    return f"{sweep}_L{load}_O{order}_c{chunk}.nc"
+
+
+def parse_dynamics_artefact(name: str) -> tuple[str, str, str] | None:
+    """(kind, load, order) of a file name written by :func:`dynamics_artefact_name`, else None."""
+    m = _DYNAMICS_ARTEFACT.fullmatch(name)
+    return (m["kind"], m["load"], m["order"]) if m else None
 
 
 def dynamics_figure_names(response_omega_h: Iterable[float], omega_orders: Iterable[str]) -> dict[str, str]:
