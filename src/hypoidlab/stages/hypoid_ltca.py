@@ -207,7 +207,8 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
         "pinion_teeth": (("roll", "pair"), res.pinion_teeth, "1", "pinion body tooth number of each pair"),
         "untracked_closure": (("roll",), np.where(np.isfinite(res.untracked_closure), res.untracked_closure,
                                                   np.nan), "rad",
-                              "rigid closure of the nearest untracked pair (must exceed theta)"),
+                              "first-order rigid closure min s/h of the nearest untracked pairs "
+                              "(must exceed theta; values >> 1 rad: far out of mesh, not a rotation)"),
         "n_cells": (("load", "roll"), rr.n_cells, "1", "cells in the contact problem"),
         "n_loaded_cells": (("load", "roll"), rr.n_loaded, "1", "cells carrying load"),
         "torque_residual": (("load", "roll"), rr.torque_residual, "1", "relative torque balance |h.p - T|/T"),
