@@ -124,6 +124,24 @@ def test_poincare_matches_scipy_dop853_with_impacts():
     assert np.max(np.abs(loose - ref)) / np.max(np.abs(ref)) > err
 
 
+def test_short_dip_through_the_surface_is_located():
+    """A contact loss shorter than one scan sub-interval of a step (the deflection dips below
+    δ = b and comes back within the trial step) is located like any other: both crossings per
+    period, Poincaré samples as DOP853 with steps short enough to see the dip (T/3000)."""
+    zeta, f0, w = 0.05, 0.1, 0.5
+    # TE amplitude 3e-5 above the one whose steady response just touches δ = b: short dips
+    amp = f0 * (1 + 3e-5) * abs(1 - w**2 + 2j * zeta * w) / w**2
+    dm = M.sdof(zeta=zeta, half_backlash=1.0, f0=f0, omega_h=w, e_cos=[amp], e_sin=[0.0])
+    y0 = M.static_equilibrium(dm)
+    a = amp * w**2 / (1 - w**2 + 2j * zeta * w)  # start on the steady orbit
+    y0[6], y0[13] = 1 + f0 + a.real, (1j * w * a).real
+    ref, _ = I.reference_poincare(dm, y0, 6, max_step=2 * np.pi / w / 3000)
+    res = I.run(dm, y0, 0, 6, rtol=1e-8, atol=1e-10)
+    assert res["events"] == 12  # two crossings per period (the code before the fix found none)
+    err = np.max(np.abs(res["samples"][:, [6, 13]] - ref[:, [6, 13]]))
+    assert err < 1e-8, err  # 1.5e-9 (the missed dips: 6.6e-8)
+
+
 def test_linear_map_matches_integration_and_dop853(example):
     """The exact one-period map of the contact branch: same Poincaré samples as the step-by-step
     integration and DOP853 (1e-6), same Lyapunov exponent; with impacts it hands over to the

@@ -17,8 +17,8 @@ Two kinds of landing points:
   θ ∈ [0, 1], of every trial step (a scalar quartic, δ being linear in the state) is scanned on
   eight sub-intervals for a sign change of δ ∓ b against the recorded side; at a crossing θ* the
   step is retaken from the same start with size θ*·h and refined (root of the new step's own
-  dense output, extrapolated beyond θ = 1 when the step stopped short) until |δ ∓ b| ≤
-  1e-12·max(1, b̄) at its end. Only then the error test is applied, so no accepted step
+  dense output: re-scanned when the step went out and back, extrapolated beyond θ = 1 when it
+  stopped short) until |δ ∓ b| ≤ 1e-12·max(1, b̄) at its end. Only then the error test is applied, so no accepted step
   straddles a kink of the right-hand side and the Runge–Kutta order is kept.
 
 Largest Lyapunov exponent: two-trajectory method of Benettin, Galgani, Giorgilli & Strelcyn
@@ -138,7 +138,7 @@ def mesh_deflection(y, p):
 
 @njit(cache=True)
 def rhs(t, y, p, kc, ks, ec, es, dy):
-    """Dimensionless 8-DOF right-hand side (docs/dynamics.md, eq. D1–D5); writes dy in place.
+    """Dimensionless 8-DOF right-hand side (docs/dynamics.md, eqs. D1–D3); writes dy in place.
 
     y = [ū_p(3), ū_g(3), x̄, ū_p'(3), ū_g'(3), x̄'];  ψ = ω_h τ + ψ0;
     F̄ = k̄(ψ) f(δ̄) + 2ζ δ̄',  k̄ = 1 + Σ (kc_j cos jψ + ks_j sin jψ);
@@ -379,19 +379,25 @@ def advance(y, t0, t1, h, p, kc, ks, ec, es, rtol, atol, y_max, max_steps, sides
                         if abs(g_end) <= tol_g:
                             at_surface = True
                             break
-                        if (g_end > 0.0) == (side > 0):
-                            # the step ends short of the surface: root of the (accurate) dense
-                            # polynomial extrapolated beyond θ = 1
-                            ta, ga = 1.0, g_end
-                            th = -1.0
-                            for tb in (1.0625, 1.125, 1.25, 1.5, 2.0):
-                                gb = _dense_delta(r, tb) - level
-                                if (gb > 0.0) != (ga > 0.0):
-                                    th = _root(r, level, ta, tb, ga, gb)
+                        if (g_end > 0.0) == (side > 0):  # the step ends on the starting side
+                            th_in, w_in = _scan(r, b, sides)
+                            if w_in == which:
+                                # out and back within the step (a short dip through the surface):
+                                # its first crossing, found by the scan
+                                th = th_in
+                            else:
+                                # the step ends short of the surface: root of the (accurate) dense
+                                # polynomial extrapolated beyond θ = 1
+                                ta, ga = 1.0, g_end
+                                th = -1.0
+                                for tb in (1.0625, 1.125, 1.25, 1.5, 2.0):
+                                    gb = _dense_delta(r, tb) - level
+                                    if (gb > 0.0) != (ga > 0.0):
+                                        th = _root(r, level, ta, tb, ga, gb)
+                                        break
+                                    ta, ga = tb, gb
+                                if th < 0.0:
                                     break
-                                ta, ga = tb, gb
-                            if th < 0.0:
-                                break
                         else:
                             g0 = side * abs(r[0] - level)
                             th = _root(r, level, 0.0, 1.0, g0, g_end)
@@ -833,12 +839,14 @@ def run(dm, y0, n_transient: int, n_sampled: int, *, rtol: float = 1e-8, atol: f
 
 
 def reference_poincare(dm, y0, n_periods: int, *, method: str = "DOP853", rtol: float = 1e-12,
-                       atol: float = 1e-14, events: bool = True):
+                       atol: float = 1e-14, events: bool = True, max_step: float = np.inf):
     """Poincaré samples y(kT), k = 1..n_periods, with :func:`scipy.integrate.solve_ivp` on the
     NumPy right-hand side. With ``events`` the integration is restarted on every switching
     surface δ = ±b (terminal events with direction, one linear branch of the dead zone per
     segment), so the reference resolves the kinks as well; without, it integrates straight
-    through them. Returns (samples (n, 14), number of RHS evaluations)."""
+    through them. scipy locates an event only where the sign differs between its step ends:
+    ``max_step`` (dimensionless time) resolves contact dips shorter than its steps. Returns
+    (samples (n, 14), number of RHS evaluations)."""
     from scipy.integrate import solve_ivp
 
     from .model import deflection, rhs_numpy
@@ -852,7 +860,7 @@ def reference_poincare(dm, y0, n_periods: int, *, method: str = "DOP853", rtol: 
     if not events or b <= 0:
         fun = lambda t, yy: rhs_numpy(t, yy, p, kc, ks, ec, es)  # noqa: E731
         sol = solve_ivp(fun, (0.0, n_periods * period), y, method=method, rtol=rtol, atol=atol,
-                        t_eval=period * np.arange(1, n_periods + 1))
+                        t_eval=period * np.arange(1, n_periods + 1), max_step=max_step)
         return sol.y.T.copy(), sol.nfev
 
     def region_of(yy, moving=None):
@@ -878,7 +886,7 @@ def reference_poincare(dm, y0, n_periods: int, *, method: str = "DOP853", rtol: 
             evs = leave[region]
             fun = lambda tt, yy, rg=region: rhs_numpy(tt, yy, p, kc, ks, ec, es, rg)  # noqa: E731
             sol = solve_ivp(fun, (t, t_end), y, method=method, rtol=rtol, atol=atol,
-                            events=[e for e, _ in evs])
+                            events=[e for e, _ in evs], max_step=max_step)
             nfev += sol.nfev
             if sol.status == 1:
                 hit = [i for i, te in enumerate(sol.t_events) if len(te)]
