@@ -18,8 +18,9 @@ Two kinds of landing points:
   eight sub-intervals for a sign change of δ ∓ b against the recorded side; at a crossing θ* the
   step is retaken from the same start with size θ*·h and refined (root of the new step's own
   dense output: re-scanned when the step went out and back, extrapolated beyond θ = 1 when it
-  stopped short) until |δ ∓ b| ≤ 1e-12·max(1, b̄) at its end. Only then the error test is applied, so no accepted step
-  straddles a kink of the right-hand side and the Runge–Kutta order is kept.
+  stopped short) until |δ ∓ b| ≤ 1e-12·max(1, b̄) at its end. Only then the error test is
+  applied, so no accepted step straddles a kink of the right-hand side and the Runge–Kutta order
+  is kept.
 
 Largest Lyapunov exponent: two-trajectory method of Benettin, Galgani, Giorgilli & Strelcyn
 (Meccanica 15, 1980, 9–20): a shadow trajectory at distance d0 is integrated by the same
