@@ -29,6 +29,9 @@ from hypoidlab.geometry.grid import FlankGrid, rotation_matrix
 from hypoidlab.geometry.spur import flank_grid, grid_start_radius, load_case
 
 CASE = "config/cases/spur_verification.yaml"
+#: grids start this many base pitches below the start of active profile; the gear grid as far as
+#: the study's (spur geometry `sap_margin`), so that the pinion tip's loaded contact stays on it
+SAP_MARGIN = {"pinion": 0.02, "gear": 0.1}
 E, NU = 206e9, 0.3
 
 
@@ -50,9 +53,9 @@ def _rebody(grid: FlankGrid) -> FlankGrid:
 def spur():
     pair = load_case(CASE)
     gp = flank_grid(pair.pinion, "drive", n_profile=13, n_face=5, member="pinion",
-                    r_start=grid_start_radius(pair, "pinion", 0.02))
+                    r_start=grid_start_radius(pair, "pinion", SAP_MARGIN["pinion"]))
     gg = flank_grid(pair.gear, "drive", n_profile=13, n_face=5, member="gear",
-                    r_start=grid_start_radius(pair, "gear", 0.02))
+                    r_start=grid_start_radius(pair, "gear", SAP_MARGIN["gear"]))
     pin, gear, phi2_ref = spur_placements(pair.a_w, pair.pinion.z, pair.gear.z)
     return pair, gp, gg, pin, gear, phi2_ref
 
@@ -180,6 +183,24 @@ def test_truncated_edge_is_an_error(spur):
     bnd = FlankBoundary({**{e: True for e in EDGES}, "pinion_heel": False})
     with pytest.raises(HypoidLTCAError, match=r"pinion angle .* gear torque 500 N m: .* pinion heel"):
         run_hypoid_ltca(model, [500.0], 8, bnd)
+
+
+def test_contact_beyond_the_truncated_gear_grid_is_an_error(spur):
+    """A gear grid that starts too high (0.02 base pitches below the start of active profile, its
+    root-side end a truncation of the flank): under load the pinion tip touches the gear below it
+    (the extended contact of the loaded tip; already at 50 N m here). The run stops naming load,
+    position and edge instead of dropping that contact, as it did before (the fixtures of these
+    tests then started the gear grid there)."""
+    pair, gp, _, pin, gear, phi2_ref = spur
+    short = flank_grid(pair.gear, "drive", n_profile=13, n_face=5, member="gear",
+                       r_start=grid_start_radius(pair, "gear", 0.02))
+    geo = PairGeometry(gp, short, pin, gear)
+    contact = flank_influence(gp, E, NU, E, NU, order=4, near=1.5)
+    model = HypoidLTCAModel(geo, _kernel(gp, 2e-11), _kernel(short, 2e-11), contact, n_pairs=3,
+                            phi2_ref=phi2_ref)
+    with pytest.raises(HypoidLTCAError, match=r"pinion angle .* gear torque 1200 N m: contact beyond the "
+                                              r"modelled gear flank: .* truncated u_min edge"):
+        run_hypoid_ltca(model, [1200.0], N_ROLL)
 
 
 def test_untracked_pair_is_an_error(spur):
@@ -441,8 +462,9 @@ def test_refined_contact_cells_on_the_fe_grid(spur, base):
     np.testing.assert_allclose((w * (idx == np.arange(on_node.size)[:, None])).sum(1), 1.0, atol=1e-12)
     res = run_hypoid_ltca(model, LOADS, N_ROLL, phi_centre=base[1].roll.phi_centre)
     coarse = base[1].roll
-    # unmodified involutes: zero unloaded TE; the finer cells find it at least as well
-    assert np.abs(res.roll.ute).max() <= min(1e-7, np.abs(coarse.ute).max())
+    # unmodified involutes: zero unloaded TE on both cell sets, to the surface interpolation (the
+    # finer cells are points of the pinion spline between its nodes: nanometres, 1e-7 rad = 5 nm)
+    assert np.abs(res.roll.ute).max() <= 1e-7 and np.abs(coarse.ute).max() <= 1e-7
     # the cell-size effect (docs/ltca_hypoid.md): a loaded cell widens the discrete patch by up to a
     # cell, so halving the cells lowers the stiffness, here by 6-8 % on a 13 x 5 grid
     change = res.roll.tvms.mean(1) / coarse.tvms.mean(1) - 1

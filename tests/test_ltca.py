@@ -16,6 +16,9 @@ from hypoidlab.geometry.grid import FlankGrid, tributary_area
 from hypoidlab.geometry.spur import flank_grid, grid_start_radius, load_case
 
 CASE = str(Path(__file__).resolve().parents[1] / "config" / "cases" / "spur_verification.yaml")
+#: grids start this many base pitches below the start of active profile; the gear grid as far as
+#: the study's (spur geometry `sap_margin`), so that the pinion tip's loaded contact stays on it
+SAP_MARGIN = {"pinion": 0.02, "gear": 0.1}
 
 
 @pytest.fixture(scope="module")
@@ -25,7 +28,7 @@ def pair():
 
 def grids_of(pair, n_profile, n_face):
     return {t: flank_grid(getattr(pair, t), "drive", n_profile, n_face, t,
-                          r_start=grid_start_radius(pair, t, 0.02)) for t in ("pinion", "gear")}
+                          r_start=grid_start_radius(pair, t, SAP_MARGIN[t])) for t in ("pinion", "gear")}
 
 
 def beam_compliance(grid, root_radius, k_member=6e8, length=4e-3, neighbour=0.05):
@@ -251,7 +254,7 @@ def test_bilinear_interpolation_of_compliance_is_exact_at_nodes():
 
 
 def test_tangent_stiffness_is_the_local_derivative(pair):
-    """tvms_tangent = (dT/dθ)/λ_g² at each load: equal to a centred difference of the LTCA at
+    """tvms_tangent = d emf/d ced at each load: equal to a centred difference of the LTCA at
     T(1 ± 1e-4), at loads a decade apart (where a difference across the loads would not be)."""
     grids = grids_of(pair, 17, 4)
     contact = flank_influence(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E,
@@ -264,7 +267,9 @@ def test_tangent_stiffness_is_the_local_derivative(pair):
     for il, T in enumerate(torques):
         r2 = roll_loop(model, [T * (1 - eps), T * (1 + eps)], 5, single_pair=False,
                        phi_centre=res.phi_centre)
-        fd = 2 * eps * T / (r2.theta[1] - r2.theta[0]) / res.lambda_gear[il] ** 2
+        fd = (r2.emf[1] - r2.emf[0]) / (r2.ced[1] - r2.ced[0])
         np.testing.assert_allclose(res.tvms_tangent[il], fd, rtol=1e-6)
-    # the stiffening contact makes the tangent exceed the secant
-    assert np.all(res.tvms_tangent > res.tvms)
+    # the stiffening contact: the tangent is never below the secant (equal where every loaded cell
+    # was closed at no load, as for a single loaded cell at light load) and above it at high load
+    assert np.all(res.tvms_tangent >= res.tvms * (1 - 1e-9))
+    assert np.all(res.tvms_tangent[-1] > res.tvms[-1] * 1.01)

@@ -11,6 +11,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -77,6 +78,32 @@ def test_quick_study_produces_every_stage(study):
         assert 0 < float(ds["fillet_deviation_loaded"].max()) < 1e-3, member
 
 
+
+
+def test_hypoid_tangent_stiffness_is_d_emf_d_ced(study):
+    """On the real (quick) hypoid chain the equivalent meshing point moves with the load, and λ_g
+    with it: the stored tangent equals the centred difference of emf over ced at T(1 ± 1e-4),
+    which the fixed-λ_g form (dT/dθ)/λ_g² misses by percents."""
+    from hypoidlab.config import validate
+    from hypoidlab.contact.hypoid_ltca import run_hypoid_ltca
+    from hypoidlab.io import read_artefact
+    from hypoidlab.stages.hypoid_ltca import build_model
+
+    work, _ = study
+    out = work / QUICK_RESULTS / "hypoid"
+    params = validate(yaml.safe_load((work / "config" / "quick.yaml").read_text())["hypoid"]["ltca"],
+                      "hypoid_ltca")
+    blank = read_artefact(out / "blank.nc")
+    model, _ = build_model(read_artefact(out / "surfaces.nc"), read_artefact(out / "compliance_pinion.nc"),
+                           read_artefact(out / "compliance_gear.nc"), float(blank["youngs_modulus"]),
+                           float(blank["poisson_ratio"]), params)
+    T, eps = 500.0, 1e-4
+    res = run_hypoid_ltca(model, [T], 12).roll
+    fd = run_hypoid_ltca(model, [T * (1 - eps), T * (1 + eps)], 12, phi_centre=res.phi_centre).roll
+    slope = (fd.emf[1] - fd.emf[0]) / (fd.ced[1] - fd.ced[0])
+    np.testing.assert_allclose(res.tvms_tangent[0], slope, rtol=1e-7)  # measured 3.4e-10
+    fixed_lambda = res.angular_stiffness[0] / res.lambda_gear[0] ** 2
+    assert np.max(np.abs(fixed_lambda / slope - 1)) > 1e-2  # measured 3.1 %
 
 
 def test_study_summary_reads_the_quick_results(study):

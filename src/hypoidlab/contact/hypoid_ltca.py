@@ -59,7 +59,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .boussinesq import flank_cells, rectangle_integral
-from .ltca import LTCAModel, MemberCompliance, RollResult, _interp2, bilinear_weights, roll_loop
+from .ltca import (
+    BeyondFlankError,
+    LTCAModel,
+    MemberCompliance,
+    RollResult,
+    _interp2,
+    bilinear_weights,
+    roll_loop,
+)
 from .separation import MemberPlacement, PairGeometry, closure_field
 from .solver import SolverError
 
@@ -328,6 +336,8 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
     try:
         rr = roll_loop(model, torques, n_roll, cycles=cycles, phi_centre=phi_centre,
                        single_pair=single_pair, progress=progress)
+    except BeyondFlankError as exc:
+        raise HypoidLTCAError(f"hypoid LTCA: {exc}") from exc
     except SolverError as exc:
         raise HypoidLTCAError(f"hypoid LTCA did not converge: {exc}") from exc
     except RuntimeError as exc:  # unloaded geometry: the same at every load

@@ -54,6 +54,10 @@ import numpy as np
 from .separation import MemberPlacement, PairGap, PairGeometry, closure_field
 from .solver import LoadSolution, SolverError, solve_load_distribution
 
+
+class BeyondFlankError(SolverError):
+    """A load would put contact on the unmodelled continuation of a truncated gear flank grid."""
+
 #: a pair counts as loaded when it carries more than this share of the total normal force
 LOADED_SHARE = 1e-3
 
@@ -151,6 +155,24 @@ class PositionResult:
     torque_mismatch: float  # (T − |F| λ_g)/T
     cells_pair: np.ndarray
     cells_node: np.ndarray
+    tangent_stiffness: float  # N/m, d emf/d ced at the loaded cell set (:func:`tangent_stiffness`)
+
+
+def tangent_stiffness(p, dp, theta: float, r, n, loa, lam_g: float, pinion: MemberPlacement,
+                      gear: MemberPlacement) -> float:
+    """d emf/d ced (N/m) at fixed loaded cells: the derivative of the QP along θ, dp/dθ = C_FF⁻¹ h_F.
+
+    emf = |F| and ced = λ_g θ with F̂ = ``loa`` and λ_g = ``lam_g`` of :func:`resultant`; along θ
+    d|F|/dθ = F̂ · Σ_k (dp_k/dθ) n_k (exact, F is linear in p) and
+    d ced/dθ = λ_g + θ dλ_g/dθ, dλ_g/dθ the directional derivative of λ_g(p) along dp/dθ by a
+    centred difference (step 1e-6 of max p; truncation O(1e-12), round-off ~1e-8 relative). Where
+    λ_g does not depend on the force distribution (a spur pair: λ_g = r_b2) this is
+    (dT/dθ)/λ_g²; on a hypoid the equivalent meshing point moves with the load and λ_g with it."""
+    dfmag = float(loa @ (dp[:, None] * n).sum(0))
+    eta = 1e-6 * float(np.max(np.abs(p))) / max(float(np.max(np.abs(dp))), 1e-300)
+    lam_hi = resultant(p + eta * dp, r, n, pinion, gear)[5]
+    lam_lo = resultant(p - eta * dp, r, n, pinion, gear)[5]
+    return dfmag / (lam_g + theta * (lam_hi - lam_lo) / (2.0 * eta))
 
 
 def resultant(p, r, n, pinion: MemberPlacement, gear: MemberPlacement):
@@ -355,12 +377,43 @@ class LTCAModel:
                 pos.pair, pos.node, pos.C = pa, na, C
         else:
             raise SolverError(f"{label}: cells beyond the cut-off kept penetrating")
+        self._beyond_flank(pos, pa, na, sol, pairs, label)
         p = sol.p
         r = np.array([pos.gaps[a].point[k] for a, k in zip(pa, na)]).reshape(-1, 3)
         n = np.array([pos.gaps[a].normal[k] for a, k in zip(pa, na)]).reshape(-1, 3)
         F, fmag, rm, loa, lam_p, lam_g = resultant(p, r, n, self.geo.pin_place, self.geo.gear_place)
+        kt = tangent_stiffness(p, sol.dp_dtheta, sol.theta, r, n, loa, lam_g, self.geo.pin_place,
+                               self.geo.gear_place)
         pf = np.bincount(pa, weights=p, minlength=self.n_pairs)
-        return PositionResult(sol, pf, F, rm, loa, lam_p, lam_g, (torque - fmag * lam_g) / torque, pa, na)
+        return PositionResult(sol, pf, F, rm, loa, lam_p, lam_g, (torque - fmag * lam_g) / torque, pa, na, kt)
+
+    def _beyond_flank(self, pos, pa, na, sol, pairs, label):
+        """Stop if a node whose normal line leaves the gear grid across a truncated edge
+        (``PairGap.beyond``) would close under the solved load (loaded gap C p + s − h θ < 0 with
+        s its gap to that edge): the contact would lie on the unmodelled continuation of the flank."""
+        cand_p, cand_n = [], []
+        for a, g in enumerate(pos.gaps):
+            if pairs is None or a in pairs:
+                idx = np.flatnonzero(np.isfinite(g.beyond) & (g.h > 0) & (g.beyond < g.h * sol.theta))
+                cand_p += [a] * idx.size
+                cand_n += idx.tolist()
+        if not cand_p:
+            return
+        cp_, cn_ = np.array(cand_p), np.array(cand_n)
+        act = sol.p > 0
+        s = np.array([pos.gaps[a].beyond[k] for a, k in zip(cp_, cn_)])
+        h = np.array([pos.gaps[a].h[k] for a, k in zip(cp_, cn_)])
+        g = self.assemble(pos, cp_, cn_, pa[act], na[act]) @ sol.p[act] + s - h * sol.theta
+        scale = max(abs(sol.theta) * float(np.max(h)), 1e-300)
+        if np.any(g < -1e-11 * scale):
+            i = int(np.argmin(g))
+            a, k = int(cp_[i]), int(cn_[i])
+            gap = pos.gaps[a]
+            edges = self.geo.truncated_edges_at(gap.u_gear[k], gap.v_gear[k])
+            raise BeyondFlankError(
+                f"{label}: contact beyond the modelled gear flank: pinion node {k} of pair {a} would "
+                f"close (loaded gap {g[i]:.3e} m) where its normal line leaves the gear grid across "
+                f"its truncated {', '.join(edges)} edge; extend the gear flank grid")
 
     def _penetrating(self, pos, pa, na, sol, pairs):
         have = set(zip(pa.tolist(), na.tolist()))
@@ -412,6 +465,7 @@ class RollResult:
     lambda_gear: np.ndarray
     pair_force: np.ndarray
     angular_stiffness: np.ndarray  # (load, roll) N m/rad, active-set dT/dθ
+    tangent_stiffness: np.ndarray  # (load, roll) N/m, active-set d emf/d ced
     pair_stiffness: np.ndarray  # (load, roll, pair) N/m
     torque_residual: np.ndarray
     kkt_residual: np.ndarray
@@ -441,13 +495,13 @@ class RollResult:
 
     @property
     def tvms_tangent(self):
-        """Tangent mesh stiffness d emf / d ced at each load and position: with emf = T/λ_g and
-        ced = λ_g θ, k_t = (dT/dθ)/λ_g², dT/dθ = h_Fᵀ C_FF⁻¹ h_F the exact derivative of the QP at its
-        loaded cell set (the load-approach curve of the cell model is piecewise linear between the
-        loads where cells join). λ_g is taken constant: it moves by |d ln λ_g / d ln T| ≤ 1e-3 in the
-        hypoid study. Differences across the study's loads (30, 100, 250 … N m) miss it by up to a
-        third at 30 N m, where the curve bends most (docs/ltca.md)."""
-        return self.angular_stiffness / self.lambda_gear**2
+        """Tangent mesh stiffness d emf/d ced at each load and position: the exact derivative of
+        the QP at its loaded cell set (:func:`tangent_stiffness`; the load-approach curve of the cell
+        model is piecewise smooth between the loads where cells join), including the motion of the
+        equivalent meshing point (λ_g changes with the load by |d ln λ_g/d ln T| ≤ 1.4e-2 position
+        by position in the hypoid study). Differences across the study's loads (30, 100, 250 … N m)
+        miss it most at 30 N m, where the curve bends most (docs/ltca.md)."""
+        return self.tangent_stiffness
 
     def contact_ratio(self, threshold: float = LOADED_SHARE) -> np.ndarray:
         """Loaded contact ratio per load: the time average of the number of loaded pairs.
@@ -509,7 +563,7 @@ def roll_loop(model: LTCAModel, torques: Sequence[float], n_roll: int, cycles: i
     roll = phi_centre - 0.5 * model.pitch + model.pitch * np.arange(n) / n_roll
     nl, npair = torques.size, model.n_pairs
     shp = model.geo.pinion.shape
-    R = {k: np.zeros((nl, n)) for k in ("theta", "emf", "lam_p", "lam_g", "kt", "tres", "kkt", "tmis",
+    R = {k: np.zeros((nl, n)) for k in ("theta", "emf", "lam_p", "lam_g", "kt", "ktan", "tres", "kkt", "tmis",
                                         "ncell", "nload", "iters")}
     vec = {k: np.zeros((nl, n, 3)) for k in ("F", "emp", "loa")}
     pair_force = np.zeros((nl, n, npair))
@@ -535,7 +589,7 @@ def roll_loop(model: LTCAModel, torques: Sequence[float], n_roll: int, cycles: i
             R["theta"][il, j] = sol.theta
             R["emf"][il, j] = np.linalg.norm(res.force)
             R["lam_p"][il, j], R["lam_g"][il, j] = res.lambda_pinion, res.lambda_gear
-            R["kt"][il, j] = sol.angular_stiffness
+            R["kt"][il, j], R["ktan"][il, j] = sol.angular_stiffness, res.tangent_stiffness
             R["tres"][il, j], R["kkt"][il, j] = sol.torque_residual, sol.kkt_residual
             R["tmis"][il, j] = res.torque_mismatch
             R["ncell"][il, j], R["nload"][il, j] = sol.p.size, int((sol.p > 0).sum())
@@ -561,7 +615,7 @@ def roll_loop(model: LTCAModel, torques: Sequence[float], n_roll: int, cycles: i
         if progress is not None:
             progress(j + 1, f"pinion angle {phi1:+.5f} rad, ute {pos.ute:+.3e} rad")
     out = RollResult(torques, roll, teeth, ute, R["theta"], R["emf"], vec["F"], vec["emp"], vec["loa"],
-                     R["lam_p"], R["lam_g"], pair_force, R["kt"], pair_k, R["tres"], R["kkt"], R["tmis"],
-                     R["ncell"], R["nload"], R["iters"], fmap, pgap, phi_centre, model.geo.pin_place.z,
-                     timing={"geometry": clock.copy(), "solve": t_solve})
+                     R["lam_p"], R["lam_g"], pair_force, R["kt"], R["ktan"], pair_k, R["tres"], R["kkt"],
+                     R["tmis"], R["ncell"], R["nload"], R["iters"], fmap, pgap, phi_centre,
+                     model.geo.pin_place.z, timing={"geometry": clock.copy(), "solve": t_solve})
     return out

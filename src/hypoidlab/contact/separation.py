@@ -23,7 +23,9 @@ edge curve along n and a tangential residual d. If that edge is a real edge of t
 of a flank that continues) and d lies within the node's own cell footprint (half the node
 spacing along each grid direction), the node is kept as an *edge contact* (the mating tip edge
 pressing on the pinion flank, e.g. before the theoretical start of contact); otherwise it cannot
-touch and its gap is +inf.
+touch and its gap is +inf. Where that edge is a truncation, the gap to it is kept apart
+(``PairGap.beyond``): the flank continues there unmodelled, and the LTCA stops, naming position,
+load and edge, if such a node would close under load (never a silent clip).
 
 Rigid positions (tooth contact analysis): at pinion angle φ1 the gear angle φ2 is the one at which
 the smallest gap over all tracked pairs is zero. A gear rotation δφ2 in its running sense moves
@@ -443,6 +445,10 @@ class PairGap:
     u_gear: np.ndarray  # (N,) gear parameters of the mapped points
     v_gear: np.ndarray
     edge: np.ndarray  # (N,) bool, edge contact (normal line misses the gear flank)
+    #: (N,) m, gap along n to a *truncated* edge of the gear grid for nodes whose normal line
+    #: leaves the modelled flank across it within the node's cell footprint (+inf elsewhere):
+    #: where the flank continues unmodelled; the LTCA stops if such a node would close
+    beyond: np.ndarray
 
 
 class PairGeometry:
@@ -504,7 +510,8 @@ class PairGeometry:
         return PairGap(pinion_tooth, gear_tooth, *self._node_gaps(pinion_tooth, gear_tooth, phi1, phi2))
 
     def _node_gaps(self, pinion_tooth: int, gear_tooth: int, phi1: float, phi2: float, nodes=None):
-        """(s, point, normal, h, u_gear, v_gear, edge) of the pinion nodes ``nodes`` (all if None)."""
+        """(s, point, normal, h, u_gear, v_gear, edge, beyond) of the pinion nodes ``nodes`` (all
+        if None); the fields of :class:`PairGap`."""
         sel = slice(None) if nodes is None else np.asarray(nodes, int)
         P = self.pin_place.to_fixed(self.P_body[sel], phi1, pinion_tooth)
         n = self.pin_place.to_fixed(self.n_body[sel], phi1, pinion_tooth, vector=True)
@@ -528,28 +535,38 @@ class PairGeometry:
         tol = 1e-9 * (half_du + half_dv)
         dres = np.linalg.norm(res, axis=-1)
         interior = dres <= tol
-        edge = (~interior & (d_u <= half_du + tol) & (d_v <= half_dv + tol)
-                & self._on_real_edge(u, v))
+        near = ~interior & (d_u <= half_du + tol) & (d_v <= half_dv + tol)
+        real, truncated = self._edge_kind(u, v)
+        edge = near & real
         s = np.where(interior | edge, t, np.inf)
+        beyond = np.where(near & truncated, t, np.inf)
         # the contact point stands on the pinion normal line (for an edge contact the tangential
         # offset, less than half a cell, is a discretisation error of where the force acts)
         point = P + np.where(np.isfinite(s), t, 0.0)[:, None] * n
         a2, o2 = self.gear_place.axis, self.gear_place.centre
         h = np.einsum("ij,ij->i", np.cross(a2, point - o2), n)
-        return s, point, n, h, u, v, edge
+        return s, point, n, h, u, v, edge, beyond
 
-    def _on_real_edge(self, u, v) -> np.ndarray:
-        """True where (u, v) lies on a real edge of the gear flank and on no truncated one."""
+    def _edges_at(self, u, v) -> dict[str, np.ndarray]:
+        """Masks of the gear grid edges (u_min, u_max, v_min, v_max) that (u, v) lies on."""
         (ulo, uhi), (vlo, vhi) = self.surface.u_range, self.surface.v_range
-        at = {"u_min": u <= ulo, "u_max": u >= uhi, "v_min": v <= vlo, "v_max": v >= vhi}
+        return {"u_min": u <= ulo, "u_max": u >= uhi, "v_min": v <= vlo, "v_max": v >= vhi}
+
+    def _edge_kind(self, u, v) -> tuple[np.ndarray, np.ndarray]:
+        """(on a real edge and on no truncated one, on a truncated edge) of the gear flank."""
         ok = np.zeros(np.shape(u), bool)
         bad = np.zeros(np.shape(u), bool)
-        for name, mask in at.items():
+        for name, mask in self._edges_at(u, v).items():
             if name in self.real_edges:
                 ok |= mask
             else:
                 bad |= mask
-        return ok & ~bad
+        return ok & ~bad, bad
+
+    def truncated_edges_at(self, u: float, v: float) -> list[str]:
+        """Names of the truncated gear grid edges the gear parameters (u, v) lie on."""
+        return [name for name, mask in self._edges_at(np.asarray(u), np.asarray(v)).items()
+                if mask and name not in self.real_edges]
 
     def refine_cells(self, gap: PairGap, nodes, phi1: float, phi2: float, sub=(7, 3)) -> None:
         """Replace the node gaps of ``nodes`` by the smallest gap over each node's cell, in place.
@@ -590,7 +607,7 @@ class PairGeometry:
         ok = dres <= tol
         # edge samples: allow the tangential offset of the sample's own sub-cell
         edge_ok = ~ok & (dres <= np.repeat(self.half_du[nodes], mu * mv) / mu
-                         + np.repeat(self.half_dv[nodes], mu * mv) / mv) & self._on_real_edge(ug, vg)
+                         + np.repeat(self.half_dv[nodes], mu * mv) / mv) & self._edge_kind(ug, vg)[0]
         tt = np.where(ok | edge_ok, t, np.inf).reshape(shape)
         flat = tt.reshape(nodes.size, -1)
         smin = flat.min(axis=1)
@@ -668,7 +685,7 @@ class PairGeometry:
             u0, u1 = max(at[0] - half, 0), min(at[0] + half + 1, nu)
             v0, v1 = max(at[1] - half, 0), min(at[1] + half + 1, nv)
             nodes = (np.arange(u0, u1)[:, None] * nv + np.arange(v0, v1)[None, :]).ravel()
-            s, _, _, h, _, _, _ = self._node_gaps(pinion_tooth, gear_tooth, phi1, phi2, nodes)
+            s, _, _, h, _, _, _, _ = self._node_gaps(pinion_tooth, gear_tooth, phi1, phi2, nodes)
             value, w = _closure_of(closure_field(s, h).reshape(u1 - u0, v1 - v0))
             if w is None:
                 return None

@@ -56,6 +56,7 @@ class LoadSolution:
     active: np.ndarray  # (n,) bool, cells of the final free set (p > 0)
     iterations: int
     angular_stiffness: float  # N m/rad, dT/dθ at the final free set, h_Fᵀ C_FF⁻¹ h_F
+    dp_dtheta: np.ndarray  # (n,) N/rad, dp/dθ at the final free set: C_FF⁻¹ h_F on it, 0 elsewhere
     torque_residual: float  # |hᵀp − T| / T
     kkt_residual: float  # max(−min g, max |p g|/(|p|_∞ |g|_scale)) relative to the gap scale
 
@@ -82,7 +83,7 @@ def _check_inputs(C, s, h, torque, label):
 
 
 def _subproblem(C, s, h, torque, free, label):
-    """Minimiser on the face p_i = 0 (i ∉ free) with hᵀp = T: (q, θ, dT/dθ)."""
+    """Minimiser on the face p_i = 0 (i ∉ free) with hᵀp = T: (indices, q, θ, dT/dθ, dq/dθ)."""
     idx = np.flatnonzero(free)
     try:
         fac = cho_factor(C[np.ix_(idx, idx)], lower=True, check_finite=False)
@@ -93,7 +94,7 @@ def _subproblem(C, s, h, torque, free, label):
     a, b = ab[:, 0], ab[:, 1]
     ha = float(h[idx] @ a)
     theta = (torque + float(h[idx] @ b)) / ha
-    return idx, theta * a - b, theta, ha
+    return idx, theta * a - b, theta, ha, a
 
 
 def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float = 1e-11,
@@ -123,7 +124,7 @@ def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float 
         free = np.zeros(n, bool)
         free[np.asarray(active)] = True
         if free.any():
-            idx, q, _, _ = _subproblem(C, s, h, torque, free, label)
+            idx, q, _, _, _ = _subproblem(C, s, h, torque, free, label)
             q = np.maximum(q, 0.0)
             ht = float(h[idx] @ q)
             if ht > 0:
@@ -139,7 +140,7 @@ def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float 
         if iterations > max_iter:
             raise SolverError(f"{label}: active-set method did not converge in {max_iter} iterations "
                               f"({int(free.sum())} loaded cells of {n})")
-        idx, q, theta, ha = _subproblem(C, s, h, torque, free, label)
+        idx, q, theta, ha, dq = _subproblem(C, s, h, torque, free, label)
         if np.all(q > 0):
             p[:] = 0.0
             p[idx] = q
@@ -179,5 +180,7 @@ def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float 
     kkt = max(-gmin / scale if scale > 0 else 0.0, compl)
     if torque_res > 1e-9:
         raise SolverError(f"{label}: torque balance violated after convergence (relative {torque_res:.2e})")
+    dp = np.zeros(n)
+    dp[idx] = dq
     return LoadSolution(p=p, theta=float(theta), gap=g, active=p > 0, iterations=iterations,
-                        angular_stiffness=ha, torque_residual=torque_res, kkt_residual=kkt)
+                        angular_stiffness=ha, dp_dtheta=dp, torque_residual=torque_res, kkt_residual=kkt)
