@@ -78,3 +78,20 @@ def test_load_units_and_stiffness_sign_checked():
     wrong["tvms"][1, 3] = -1.0
     with pytest.raises(ArtefactError, match="'tvms' must be > 0"):
         validate_meshing(wrong)
+
+
+def test_optional_variables_checked_when_present():
+    from hypoidlab.meshing import validate_meshing
+
+    loads, roll, data, attrs = synthetic()
+    data["load_sharing"] = np.full((len(loads), roll.size, 3), 1.0 / 3.0)
+    ds = build_meshing(loads, roll, data, attrs)
+    bad = ds.copy()
+    bad["load_sharing"] = bad["load_sharing"].assign_attrs(units="%")
+    with pytest.raises(ArtefactError, match="'load_sharing' has units '%', expected '1'"):
+        validate_meshing(bad)
+    bad = ds.copy()
+    bad["load_sharing"] = bad["load_sharing"].transpose("roll", "load", "pair")
+    with pytest.raises(ArtefactError, match="'load_sharing' has dims"):
+        validate_meshing(bad)
+    validate_meshing(ds.drop_vars("load_sharing"))  # absent: fine

@@ -62,14 +62,16 @@ def mesh_period(z_pinion: int) -> float:
 def validate_meshing(ds: xr.Dataset, source: str = "meshing artefact") -> xr.Dataset:
     """Check ``ds`` against the schema; raise :class:`ArtefactError` naming what is wrong.
 
-    Checks: required variables with their dims and units, attributes, the coordinates' units,
-    loads positive and strictly increasing, the roll coordinate uniform and spanning exactly one
-    mesh cycle (end point excluded), finite values, a positive mesh stiffness and force.
+    Checks: required variables with their dims and units (optional ones too when present),
+    attributes, the coordinates' units, loads positive and strictly increasing, the roll coordinate
+    uniform and spanning exactly one mesh cycle (end point excluded), finite values, a positive
+    mesh stiffness and force.
     """
     problems = []
-    for name, (dims, units, _) in VARIABLES.items():
+    for name, (dims, units, _) in {**VARIABLES, **OPTIONAL}.items():
         if name not in ds:
-            problems.append(f"missing variable '{name}'")
+            if name in VARIABLES:
+                problems.append(f"missing variable '{name}'")
             continue
         if tuple(ds[name].dims) != dims:
             problems.append(f"'{name}' has dims {tuple(ds[name].dims)}, expected {dims}")

@@ -65,8 +65,8 @@ def _boundary(ax, ds, short: bool = False):
 
 
 def pattern_points(ds, il: int):
-    """(L, h) in mm and the largest pressure over the cycle (MPa) of every gear point that is
-    loaded at some roll position at load index ``il``."""
+    """(L, h) in mm and pressure (MPa) of every loaded sample (roll position, pair, pinion node) at
+    load index ``il``: the gear point it meets and its pressure there."""
     p = ds["contact_pressure"].values[il]  # roll, pair, u, v
     pl = ds["gear_plane"].values  # roll, pair, u, v, 2
     m = p > 0
@@ -74,9 +74,10 @@ def pattern_points(ds, il: int):
 
 
 def plot_pattern(ds, load, ax=None, colorbar: bool = True, vmax: float | None = None):
-    """Contact pattern (union over the mesh cycle) on the gear's projected tooth plane, coloured by
-    the largest pressure of each point over the cycle (0 … ``vmax`` MPa, default the load's own
-    maximum), with the unloaded TCA path."""
+    """Contact pattern (union over the mesh cycle) on the gear's projected tooth plane: every
+    loaded sample of the cycle drawn in ascending pressure, so the largest pressure reached at a
+    place lies on top (0 … ``vmax`` MPa, default the load's own maximum), with the unloaded TCA
+    path."""
     il = _load_index(ds, load)
     fig = None
     if ax is None:

@@ -132,6 +132,7 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
     """The meshing artefact of a :class:`~hypoidlab.contact.hypoid_ltca.HypoidLTCAResult`."""
 
     from ..contact.hypoid_ltca import EDGES, projected_plane
+    from ..contact.ltca import LOADED_SHARE
     from ..meshing import build_meshing
 
     rr = res.roll
@@ -199,7 +200,9 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
         "gear_plane": (("roll", "pair", "pinion_u", "pinion_v", "plane"), plane, "m",
                        "gear point met by each pinion node on the gear's projected tooth plane (L, h)"),
         "unloaded_gap": (("roll", "pair", "pinion_u", "pinion_v"), gap, "m",
-                         "unloaded separation along the pinion normal (NaN: cannot touch)"),
+                         "unloaded separation along the pinion normal at the rigid position: the "
+                         "smallest over the cell for cells near the contact, the node's elsewhere "
+                         "(NaN: cannot touch)"),
         "gear_boundary_low": (("gear_v",), surfaces_ds[f"gear_{side}_h_low"].values, "m",
                               "lower flank boundary h of the gear on its projected tooth plane"),
         "gear_boundary_top": (("gear_v",), surfaces_ds[f"gear_{side}_h_top"].values, "m",
@@ -226,7 +229,7 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
         gear_kind="hypoid", flank_side=side,
         pinion_mass=float(blank_ds["mass1"]), gear_mass=float(blank_ds["mass2"]),
         pinion_inertia=float(blank_ds["J1"]), gear_inertia=float(blank_ds["J2"]),
-        roll_centre=float(rr.phi_centre), loaded_share_threshold=1e-3,
+        roll_centre=float(rr.phi_centre), loaded_share_threshold=LOADED_SHARE,
         pair_order="pair 0 entered the mesh first", tooth_sense=int(model.sense),
         max_torque_residual=float(rr.torque_residual.max()), max_kkt_residual=float(rr.kkt_residual.max()),
         max_abs_ced_discrepancy=float(np.abs(res.ced_discrepancy).max()),

@@ -74,6 +74,7 @@ def gear_torques(pair, line_loads_n_per_mm) -> np.ndarray:
 
 def meshing_dataset(res, pair, geometry_ds, params, n_roll):
     """The meshing artefact (first mesh cycle) plus extra variables of all computed cycles."""
+    from ..contact.ltca import LOADED_SHARE
     from ..meshing import build_meshing, mesh_period
 
     sl = slice(0, n_roll)
@@ -125,7 +126,7 @@ def meshing_dataset(res, pair, geometry_ds, params, n_roll):
         pinion_mass=float(geometry_ds.attrs["pinion_mass"]), gear_mass=float(geometry_ds.attrs["gear_mass"]),
         pinion_inertia=float(geometry_ds.attrs["pinion_inertia"]),
         gear_inertia=float(geometry_ds.attrs["gear_inertia"]),
-        roll_centre=float(res.phi_centre), loaded_share_threshold=1e-3,
+        roll_centre=float(res.phi_centre), loaded_share_threshold=LOADED_SHARE,
         pair_order="pair 0 entered the mesh first (most advanced pinion tooth)",
         roll_definition="pinion angle phi1 (rad); phi1 = 0 with pinion tooth 0 symmetric about +y",
         geometric_contact_ratio=float(pair.contact_ratio),
