@@ -466,7 +466,7 @@ def test_refined_contact_cells_on_the_fe_grid(spur, base):
     # finer cells are points of the pinion spline between its nodes: nanometres, 1e-7 rad = 5 nm)
     assert np.abs(res.roll.ute).max() <= 1e-7 and np.abs(coarse.ute).max() <= 1e-7
     # the cell-size effect (docs/ltca_hypoid.md): a loaded cell widens the discrete patch by up to a
-    # cell, so halving the cells lowers the stiffness, here by 6-8 % on a 13 x 5 grid
+    # cell, so halving the cells lowers the stiffness, here by 8-10 % on a 13 x 5 grid
     change = res.roll.tvms.mean(1) / coarse.tvms.mean(1) - 1
     assert np.all((change < 0) & (change > -0.15)), change
     surf, blank, fake_pair = _fake_inputs(model)
