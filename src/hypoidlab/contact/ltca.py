@@ -166,8 +166,9 @@ def tangent_stiffness(p, dp, theta: float, r, n, loa, lam_g: float, pinion: Memb
     d|F|/dθ = F̂ · Σ_k (dp_k/dθ) n_k (exact, F is linear in p) and
     d ced/dθ = λ_g + θ dλ_g/dθ, dλ_g/dθ the directional derivative of λ_g(p) along dp/dθ by a
     centred difference (step 1e-6 of max p; truncation O(1e-12), round-off ~1e-8 relative). Where
-    λ_g does not depend on the force distribution (a spur pair: λ_g = r_b2) this is
-    (dT/dθ)/λ_g²; on a hypoid the equivalent meshing point moves with the load and λ_g with it."""
+    λ_g does not depend on the force distribution (ideal spur contact on the line of action:
+    λ_g = r_b2) this is (dT/dθ)/λ_g²; on a hypoid the equivalent meshing point moves with the load
+    and λ_g with it."""
     dfmag = float(loa @ (dp[:, None] * n).sum(0))
     eta = 1e-6 * float(np.max(np.abs(p))) / max(float(np.max(np.abs(dp))), 1e-300)
     lam_hi = resultant(p + eta * dp, r, n, pinion, gear)[5]
