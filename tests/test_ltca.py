@@ -2,6 +2,7 @@
 and the spur-ltca stage end to end on a coarse synthetic case."""
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -185,7 +186,8 @@ def test_stage_writes_valid_meshing(tmp_path, pair):
     from hypoidlab.io import read_artefact, write_artefact
     from hypoidlab.meshing import VARIABLES, validate_meshing
 
-    gparams = validate({"n_profile": 13, "n_face": 3}, "spur_geometry")
+    # the stand-in beam compliance is softer than the FE's: the loaded tips reach further down
+    gparams = validate({"n_profile": 13, "n_face": 3, "sap_margin": 0.25}, "spur_geometry")
     gds = geometry_dataset(pair, gparams, json.loads(case_json(CASE)))
     write_artefact(gds, tmp_path / "geometry.nc", title="g", stage="test", kind="spur_geometry")
     grids = load_grids(gds)
@@ -215,7 +217,48 @@ def test_stage_writes_valid_meshing(tmp_path, pair):
     assert rc == 2 and not (tmp_path / "bad.nc").exists()
 
 
-def test_cutoff_does_not_change_the_answer(pair):
+def test_stage_stops_on_contact_beyond_the_flank_grids(tmp_path, pair, capsys):
+    """Flank grids that start at the start of active profile (``sap_margin`` 0): under load the
+    tips reach below them. The stage stops naming load and position, and writes nothing; the
+    pinion-side check on its own names the row and the remedy."""
+    from types import SimpleNamespace
+
+    from hypoidlab.cli import main
+    from hypoidlab.config import validate
+    from hypoidlab.contact.fe import BulkCompliance
+    from hypoidlab.geometry.spur import case_json, geometry_dataset, load_grids
+    from hypoidlab.io import ArtefactError, write_artefact
+    from hypoidlab.stages.spur_ltca import check_pinion_root
+
+    gds = geometry_dataset(pair, validate({"n_profile": 13, "n_face": 3, "sap_margin": 0.0}, "spur_geometry"),
+                           json.loads(case_json(CASE)))
+    write_artefact(gds, tmp_path / "geometry.nc", title="g", stage="test", kind="spur_geometry")
+    grids = load_grids(gds)
+    parts = []
+    for tag, member in (("pinion", pair.pinion), ("gear", pair.gear)):
+        mc = beam_compliance(grids[tag], member.rf)
+        bc = BulkCompliance(mc.matrix, mc.offsets, np.zeros(mc.matrix.shape[1:]), 1, 1, {},
+                            grids[tag].shape, (1e-3, 1e-3), member=tag)
+        parts.append(bc.to_dataset(prefix=f"{tag}_"))
+    write_artefact(xr.merge(parts), tmp_path / "compliance.nc", title="c", stage="test",
+                   kind="spur_compliance")
+    params = {"loads": [300], "n_roll": 8, "cycles": 1, "contact_near": 1.5, "contact_order": 2}
+    rc = main(["spur-ltca", "--params", json.dumps(params), "--geometry", str(tmp_path / "geometry.nc"),
+               "--compliance", str(tmp_path / "compliance.nc"), "--out", str(tmp_path / "meshing.nc")])
+    err = capsys.readouterr().err
+    assert rc == 2 and not (tmp_path / "meshing.nc").exists()
+    assert re.search(r"pinion angle .* (gear torque|line load) .*contact beyond the modelled", err), err
+    fmap = np.zeros((2, 4, 3, 5, 2))
+    fmap[1, 2, 0, 0, 1] = 7.0  # a loaded cell on the lowest pinion row at the second load
+    res = SimpleNamespace(force_map=fmap, roll=np.linspace(-0.1, 0.1, 4))
+    with pytest.raises(ArtefactError, match=r"pinion angle 0.0333333 rad, line load 300 N/mm: 7 N on the "
+                                            r"lowest row of the pinion flank grid.*sap_margin"):
+        check_pinion_root(res, [100, 300])
+    fmap[1, 2, 0, 0, 1] = 0.0
+    check_pinion_root(SimpleNamespace(force_map=fmap, roll=res.roll), [100, 300])
+
+
+
     """A tiny cut-off leaves out cells that close under load; the post-solve penetration check
     must add them back, giving the same θ and forces as a generous cut-off."""
     grids = grids_of(pair, 15, 4)

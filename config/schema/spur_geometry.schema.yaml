@@ -40,7 +40,7 @@ properties:
     type: number
     minimum: 0
     maximum: 0.5
-    default: 0.02
+    default: 0.1
     description: >
       the flank grid starts this far before the start of active profile, measured along the line
       of action in multiples of the base pitch (1), so early (edge) contact under load is caught;

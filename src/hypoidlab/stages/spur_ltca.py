@@ -72,6 +72,20 @@ def gear_torques(pair, line_loads_n_per_mm) -> np.ndarray:
     return w * b * pair.gear.r
 
 
+def check_pinion_root(res, line_loads) -> None:
+    """Stop if a cell on the lowest row of the pinion flank grid carries load: the mating tip
+    reaches the grid's root-side end, a truncation of the flank (at most the form circle; below
+    it the fillet), so the contact would lie beyond the modelled flank. Names load and position
+    (the gear side is checked by the engine, ``LTCAModel``; docs/ltca.md, *Edge contact*)."""
+    root = res.force_map[:, :, :, 0, :].sum(axis=(2, 3))  # (load, roll) N
+    if np.any(root > 0):
+        il, j = (int(i) for i in np.argwhere(root > 0)[0])
+        raise ArtefactError(
+            f"spur LTCA at pinion angle {res.roll[j]:.6g} rad, line load {line_loads[il]:g} N/mm: "
+            f"{root[il, j]:.4g} N on the lowest row of the pinion flank grid, the root-side end of the "
+            "grid: contact beyond the modelled flank; increase spur.geometry.sap_margin")
+
+
 def meshing_dataset(res, pair, geometry_ds, params, n_roll):
     """The meshing artefact (first mesh cycle) plus extra variables of all computed cycles."""
     from ..contact.ltca import LOADED_SHARE
@@ -154,6 +168,7 @@ def meshing_dataset(res, pair, geometry_ds, params, n_roll):
 
 def run(args):
     from ..contact.ltca import roll_loop
+    from ..contact.solver import SolverError
     from ..meshing import validate_meshing
 
     params = stage_params(args, "spur_ltca")
@@ -167,8 +182,12 @@ def run(args):
     torques = gear_torques(pair, params["loads_sorted"])
     n_roll, cycles = params["n_roll"], params["cycles"]
     progress = Progress("spur-ltca", n_roll * cycles)
-    res = roll_loop(model, torques, n_roll, cycles, single_pair=params["single_pair_stiffness"],
-                    progress=progress)
+    try:
+        res = roll_loop(model, torques, n_roll, cycles, single_pair=params["single_pair_stiffness"],
+                        progress=progress)
+    except SolverError as exc:  # no convergence, or contact beyond the gear grid: load and position
+        raise ArtefactError(f"spur LTCA: {exc}") from exc
+    check_pinion_root(res, params["loads_sorted"])
     ds = meshing_dataset(res, pair, geometry_ds, params, n_roll)
     validate_meshing(ds, args.out)
     params.pop("loads_sorted")
