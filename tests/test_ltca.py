@@ -258,7 +258,7 @@ def test_stage_stops_on_contact_beyond_the_flank_grids(tmp_path, pair, capsys):
     check_pinion_root(SimpleNamespace(force_map=fmap, roll=res.roll), [100, 300])
 
 
-
+def test_cutoff_does_not_change_the_answer(pair):
     """A tiny cut-off leaves out cells that close under load; the post-solve penetration check
     must add them back, giving the same θ and forces as a generous cut-off."""
     grids = grids_of(pair, 15, 4)
