@@ -177,17 +177,15 @@ def test_spur_single_double_alternation(spur_run, pair):
     np.testing.assert_allclose(res.tvms[0, 10:], res.tvms[0, :10], rtol=1e-6)
 
 
-def test_stage_writes_valid_meshing(tmp_path, pair):
-    """spur-ltca end to end on the coarse geometry with a synthetic bulk compliance file."""
-    from hypoidlab.cli import main
+def _stage_inputs(tmp_path, pair, sap_margin):
+    """Coarse spur geometry artefact (13 × 3 flank grids starting ``sap_margin`` base pitches below
+    the SAP) and a compliance artefact of the synthetic beam compliance, in ``tmp_path``."""
     from hypoidlab.config import validate
     from hypoidlab.contact.fe import BulkCompliance
     from hypoidlab.geometry.spur import case_json, geometry_dataset, load_grids
-    from hypoidlab.io import read_artefact, write_artefact
-    from hypoidlab.meshing import VARIABLES, validate_meshing
+    from hypoidlab.io import write_artefact
 
-    # the stand-in beam compliance is softer than the FE's: the loaded tips reach further down
-    gparams = validate({"n_profile": 13, "n_face": 3, "sap_margin": 0.25}, "spur_geometry")
+    gparams = validate({"n_profile": 13, "n_face": 3, "sap_margin": sap_margin}, "spur_geometry")
     gds = geometry_dataset(pair, gparams, json.loads(case_json(CASE)))
     write_artefact(gds, tmp_path / "geometry.nc", title="g", stage="test", kind="spur_geometry")
     grids = load_grids(gds)
@@ -199,6 +197,17 @@ def test_stage_writes_valid_meshing(tmp_path, pair):
         parts.append(bc.to_dataset(prefix=f"{tag}_"))
     write_artefact(xr.merge(parts), tmp_path / "compliance.nc", title="c", stage="test",
                    kind="spur_compliance")
+    return gds
+
+
+def test_stage_writes_valid_meshing(tmp_path, pair):
+    """spur-ltca end to end on the coarse geometry with a synthetic bulk compliance file."""
+    from hypoidlab.cli import main
+    from hypoidlab.io import read_artefact
+    from hypoidlab.meshing import VARIABLES, validate_meshing
+
+    # the stand-in beam compliance is softer than the FE's: the loaded tips reach further down
+    gds = _stage_inputs(tmp_path, pair, 0.25)
     params = {"loads": [300, 100], "n_roll": 8, "cycles": 1, "contact_near": 1.5, "contact_order": 2}
     rc = main(["spur-ltca", "--params", json.dumps(params), "--geometry", str(tmp_path / "geometry.nc"),
                "--compliance", str(tmp_path / "compliance.nc"), "--out", str(tmp_path / "meshing.nc")])
@@ -224,24 +233,10 @@ def test_stage_stops_on_contact_beyond_the_flank_grids(tmp_path, pair, capsys):
     from types import SimpleNamespace
 
     from hypoidlab.cli import main
-    from hypoidlab.config import validate
-    from hypoidlab.contact.fe import BulkCompliance
-    from hypoidlab.geometry.spur import case_json, geometry_dataset, load_grids
-    from hypoidlab.io import ArtefactError, write_artefact
+    from hypoidlab.io import ArtefactError
     from hypoidlab.stages.spur_ltca import check_pinion_root
 
-    gds = geometry_dataset(pair, validate({"n_profile": 13, "n_face": 3, "sap_margin": 0.0}, "spur_geometry"),
-                           json.loads(case_json(CASE)))
-    write_artefact(gds, tmp_path / "geometry.nc", title="g", stage="test", kind="spur_geometry")
-    grids = load_grids(gds)
-    parts = []
-    for tag, member in (("pinion", pair.pinion), ("gear", pair.gear)):
-        mc = beam_compliance(grids[tag], member.rf)
-        bc = BulkCompliance(mc.matrix, mc.offsets, np.zeros(mc.matrix.shape[1:]), 1, 1, {},
-                            grids[tag].shape, (1e-3, 1e-3), member=tag)
-        parts.append(bc.to_dataset(prefix=f"{tag}_"))
-    write_artefact(xr.merge(parts), tmp_path / "compliance.nc", title="c", stage="test",
-                   kind="spur_compliance")
+    _stage_inputs(tmp_path, pair, 0.0)
     params = {"loads": [300], "n_roll": 8, "cycles": 1, "contact_near": 1.5, "contact_order": 2}
     rc = main(["spur-ltca", "--params", json.dumps(params), "--geometry", str(tmp_path / "geometry.nc"),
                "--compliance", str(tmp_path / "compliance.nc"), "--out", str(tmp_path / "meshing.nc")])
