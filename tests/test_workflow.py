@@ -97,9 +97,9 @@ def test_hypoid_tangent_stiffness_is_d_emf_d_ced(study):
     model, _ = build_model(read_artefact(out / "surfaces.nc"), read_artefact(out / "compliance_pinion.nc"),
                            read_artefact(out / "compliance_gear.nc"), float(blank["youngs_modulus"]),
                            float(blank["poisson_ratio"]), params)
-    T, eps = 500.0, 1e-4
-    res = run_hypoid_ltca(model, [T], 12).roll
-    fd = run_hypoid_ltca(model, [T * (1 - eps), T * (1 + eps)], 12, phi_centre=res.phi_centre).roll
+    T, eps, n = 500.0, 1e-4, params["n_roll"]
+    res = run_hypoid_ltca(model, [T], n).roll
+    fd = run_hypoid_ltca(model, [T * (1 - eps), T * (1 + eps)], n, phi_centre=res.phi_centre).roll
     slope = (fd.emf[1] - fd.emf[0]) / (fd.ced[1] - fd.ced[0])
     np.testing.assert_allclose(res.tvms_tangent[0], slope, rtol=1e-7)  # measured 3.4e-10
     fixed_lambda = res.angular_stiffness[0] / res.lambda_gear[0] ** 2

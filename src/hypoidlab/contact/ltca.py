@@ -388,25 +388,41 @@ class LTCAModel:
         pf = np.bincount(pa, weights=p, minlength=self.n_pairs)
         return PositionResult(sol, pf, F, rm, loa, lam_p, lam_g, (torque - fmag * lam_g) / torque, pa, na, kt)
 
-    def _beyond_flank(self, pos, pa, na, sol, pairs, label):
-        """Stop if a node whose normal line leaves the gear grid across a truncated edge
-        (``PairGap.beyond``) would close under the solved load (loaded gap C p + s − h θ < 0 with
-        s its gap to that edge): the contact would lie on the unmodelled continuation of the flank."""
+    def _closing(self, pos, pa, na, sol, pairs, field: str):
+        """Nodes outside the solved set (pa, na) whose gap ``field`` of :class:`PairGap` (``s``, or
+        ``beyond`` for the gap to a truncated gear grid edge) the solved load closes: rigidly
+        (gap < h θ) and then with their elastic displacement, loaded gap C p + gap − h θ < 0.
+        Returns (pairs, nodes, loaded gaps) of those nodes."""
+        have = set(zip(pa.tolist(), na.tolist()))
         cand_p, cand_n = [], []
         for a, g in enumerate(pos.gaps):
-            if pairs is None or a in pairs:
-                idx = np.flatnonzero(np.isfinite(g.beyond) & (g.h > 0) & (g.beyond < g.h * sol.theta))
-                cand_p += [a] * idx.size
-                cand_n += idx.tolist()
+            if pairs is not None and a not in pairs:
+                continue
+            gap = getattr(g, field)
+            for k in np.flatnonzero(np.isfinite(gap) & (g.h > 0) & (gap < g.h * sol.theta)):
+                if (a, int(k)) not in have:
+                    cand_p.append(a)
+                    cand_n.append(int(k))
         if not cand_p:
-            return
+            return np.zeros(0, int), np.zeros(0, int), np.zeros(0)
         cp_, cn_ = np.array(cand_p), np.array(cand_n)
         act = sol.p > 0
-        s = np.array([pos.gaps[a].beyond[k] for a, k in zip(cp_, cn_)])
+        gap = np.array([getattr(pos.gaps[a], field)[k] for a, k in zip(cp_, cn_)])
         h = np.array([pos.gaps[a].h[k] for a, k in zip(cp_, cn_)])
-        g = self.assemble(pos, cp_, cn_, pa[act], na[act]) @ sol.p[act] + s - h * sol.theta
-        scale = max(abs(sol.theta) * float(np.max(h)), 1e-300)
-        if np.any(g < -1e-11 * scale):
+        g = self.assemble(pos, cp_, cn_, pa[act], na[act]) @ sol.p[act] + gap - h * sol.theta
+        bad = g < -1e-11 * max(abs(sol.theta) * float(np.max(h)), 1e-300)
+        return cp_[bad], cn_[bad], g[bad]
+
+    def _penetrating(self, pos, pa, na, sol, pairs):
+        """Cells beyond the cut-off that the solved load makes penetrate (they join the QP)."""
+        return self._closing(pos, pa, na, sol, pairs, "s")[:2]
+
+    def _beyond_flank(self, pos, pa, na, sol, pairs, label):
+        """Stop if a node whose normal line leaves the gear grid across a truncated edge
+        (``PairGap.beyond``) would close under the solved load: the contact would lie on the
+        unmodelled continuation of the flank."""
+        cp_, cn_, g = self._closing(pos, pa, na, sol, pairs, "beyond")
+        if g.size:
             i = int(np.argmin(g))
             a, k = int(cp_[i]), int(cn_[i])
             gap = pos.gaps[a]
@@ -415,29 +431,6 @@ class LTCAModel:
                 f"{label}: contact beyond the modelled gear flank: pinion node {k} of pair {a} would "
                 f"close (loaded gap {g[i]:.3e} m) where its normal line leaves the gear grid across "
                 f"its truncated {', '.join(edges)} edge; extend the gear flank grid")
-
-    def _penetrating(self, pos, pa, na, sol, pairs):
-        have = set(zip(pa.tolist(), na.tolist()))
-        cand_p, cand_n = [], []
-        for a, g in enumerate(pos.gaps):
-            if pairs is not None and a not in pairs:
-                continue
-            idx = np.flatnonzero(np.isfinite(g.s) & (g.h > 0) & (g.s < g.h * sol.theta))
-            for k in idx:
-                if (a, int(k)) not in have:
-                    cand_p.append(a)
-                    cand_n.append(int(k))
-        if not cand_p:
-            return np.zeros(0, int), np.zeros(0, int)
-        cp_, cn_ = np.array(cand_p), np.array(cand_n)
-        act = sol.p > 0
-        Cx = self.assemble(pos, cp_, cn_, pa[act], na[act])
-        s = np.array([pos.gaps[a].s[k] for a, k in zip(cp_, cn_)])
-        h = np.array([pos.gaps[a].h[k] for a, k in zip(cp_, cn_)])
-        g = Cx @ sol.p[act] + s - h * sol.theta
-        scale = max(abs(sol.theta) * float(np.max(h)), 1e-300)
-        bad = g < -1e-11 * scale
-        return cp_[bad], cn_[bad]
 
 
 def _interp2(Cm: np.ndarray, ia, wa, ib, wb) -> np.ndarray:
