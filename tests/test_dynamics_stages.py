@@ -124,6 +124,15 @@ def test_regime_map_and_response(artefacts):
                  "--out", str(d / "regime.nc")]) == 0
     ds = read_artefact(d / "regime.nc", kind="dynamics-sweep")
     assert ds["response_class"].shape == (2, 3)
+    # the map sets ζ at every point: the nominal ζ is not read (same artefact, same config hash)
+    assert "zeta_nominal" not in ds.attrs and "mesh_damping" not in ds.attrs
+    other = str(d / "regime_c0_zeta0.1.nc")
+    assert main(["dynamics-sweep", *_model_args(artefacts, order="selected"), "--sweep", "regime",
+                 "--chunk", "0", "--params", json.dumps(dict(json.loads(artefacts[3]), zeta=0.1)),
+                 "--out", other]) == 0
+    a, b = read_artefact(out), read_artefact(other)
+    np.testing.assert_array_equal(a["samples"].values, b["samples"].values)
+    assert a.attrs["hypoidlab_config_sha256"] == b.attrs["hypoidlab_config_sha256"]
     resp = str(d / "response.nc")
     assert main(["dynamics-response", *_model_args(artefacts, order="4"), "--out", resp]) == 0
     r = read_artefact(resp, kind="dynamics-response")

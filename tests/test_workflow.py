@@ -236,6 +236,18 @@ def test_config_values_rerun_only_the_stages_that_read_them(study):
     assert "dynamics_response" in jobs, jobs
     assert not {"dynamics_sweep", "dynamics_gather", "fourier"} & set(jobs), jobs
 
+    # the nominal damping ratio: every sweep and response that reads it, not the damping sweep
+    # and the regime map, whose points each set ζ
+    cfg = yaml.safe_load((work / "config" / "quick.yaml").read_text())
+    cfg["dynamics"]["zeta"] = 0.07
+    path = work / "config" / "zeta_key.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    run = _snakemake(work, "--configfile", str(path), "-n")
+    out = run.stdout + run.stderr
+    planned = set(re.findall(r"^\s*output: .*?dynamics/(?:chunks/)?([a-z]+)_L", out, re.M))
+    assert run.returncode == 0 and {"omega", "backlash", "response"} <= planned, out[-3000:]
+    assert not {"damping", "regime"} & planned, planned
+
 
 @pytest.mark.parametrize("name, change, message", [
     ("dyn_load", lambda c: c["dynamics"]["loads"].update(hypoid=[777.0]),

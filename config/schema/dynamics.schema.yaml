@@ -68,7 +68,9 @@ properties:
     minimum: 0
     maximum: 1
     default: 0.06
-    description: mesh damping ratio zeta = c_m / (2 sqrt(k_m m_e)) (dimensionless)
+    description: >
+      mesh damping ratio zeta = c_m / (2 sqrt(k_m m_e)) (dimensionless); not read by the damping
+      sweep and the regime map, which set zeta at every point
   te_excitation:
     enum: [loaded, unloaded, none]
     default: loaded

@@ -45,14 +45,14 @@ def params_json(*path, keys=None, **replace):
     return json.dumps({**value, **replace}, sort_keys=True)
 
 
-def stage_keys(stage):
-    """The ``CONFIG_KEYS`` tuple of ``hypoidlab.stages.<stage>``, read from its source (the module
-    is not imported: Snakemake parses this file on every run)."""
+def stage_keys(stage, name="CONFIG_KEYS"):
+    """The tuple ``name`` (default ``CONFIG_KEYS``) of ``hypoidlab.stages.<stage>``, read from its
+    source (the module is not imported: Snakemake parses this file on every run)."""
     tree = ast.parse((PKG / "stages" / f"{stage}.py").read_text(encoding="utf-8"))
     for node in tree.body:
-        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "CONFIG_KEYS" for t in node.targets):
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == name for t in node.targets):
             return list(ast.literal_eval(node.value))
-    raise ValueError(f"stages/{stage}.py defines no CONFIG_KEYS")
+    raise ValueError(f"stages/{stage}.py defines no {name}")
 
 
 R = config.get("results", "results")

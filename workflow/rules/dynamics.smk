@@ -26,6 +26,14 @@ DYN_CODE = src("dynamics/model.py", "dynamics/integrator.py", "dynamics/sweep.py
                "dynamics/__init__.py", "meshing.py", "stages/dynamics_sweep.py")
 
 
+ZETA_SWEEPS = stage_keys("dynamics_sweep", "ZETA_SWEEPS")
+
+
+def dyn_sweep_keys(sweep):
+    """The dynamics keys a chunk of ``sweep`` reads (hypoidlab.stages.dynamics_sweep.sweep_config_keys)."""
+    return [k for k in stage_keys("dynamics_sweep") if not (k == "zeta" and sweep in ZETA_SWEEPS)]
+
+
 def dyn_orders(sweep):
     return [str(o) for o in DYN_SWEEPS[sweep]["orders"]]
 
@@ -87,8 +95,7 @@ rule dynamics_sweep:
     output:
         f"{R}/dynamics/chunks/{dynamics_chunk_name('{sweep}', '{load}', '{order}', '{chunk}')}",
     params:
-        p=lambda w: params_json("dynamics", keys=stage_keys("dynamics_sweep"),
-                                sweeps={w.sweep: DYN_SWEEPS[w.sweep]}),
+        p=lambda w: params_json("dynamics", keys=dyn_sweep_keys(w.sweep), sweeps={w.sweep: DYN_SWEEPS[w.sweep]}),
     log:
         f"{LOGS}/dynamics_sweep_{{sweep}}_L{{load}}_O{{order}}_c{{chunk}}.log",
     benchmark:

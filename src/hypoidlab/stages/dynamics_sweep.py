@@ -40,6 +40,9 @@ PARAMETER = {
 #: integration settings and, of ``sweeps``, the sweep being run
 CONFIG_KEYS = ("backlash", "length_scale", "zeta", "te_excitation", "phase", "members", "bearings",
                "transient", "sampled", "initial_offset", "integrator", "sweeps")
+#: sweeps whose every point sets the damping ratio: they do not read the nominal ``zeta``, so
+#: changing it reruns neither their chunks nor their gathers
+ZETA_SWEEPS = ("damping", "regime")
 REFERENCES = ("Wang et al. (2024) Adv. Mech. Eng. doi:10.1177/16878132241261471 (8-DOF hypoid model); "
               "Kahraman & Singh (1990) J. Sound Vib. 142:49-75 (backlash oscillator); Dormand & Prince "
               "(1980) J. Comput. Appl. Math. 6:19-26; Hairer, Norsett & Wanner (1993) Solving ODE I; "
@@ -154,14 +157,25 @@ def chunk_dataset(res: dict, dims_lead: tuple[str, ...], coords: dict, attrs: di
     return ds
 
 
+def sweep_config_keys(sweep: str) -> tuple[str, ...]:
+    """The keys of the ``dynamics`` section that a chunk of ``sweep`` reads (the rule passes the same)."""
+    return tuple(k for k in CONFIG_KEYS if not (k == "zeta" and sweep in ZETA_SWEEPS))
+
+
 def run(args):
-    params = stage_params(args, "dynamics", CONFIG_KEYS)
+    params = stage_params(args, "dynamics", sweep_config_keys(args.sweep))
     params["sweeps"] = {args.sweep: params["sweeps"][args.sweep]}
     order = parse_order(args.order)
     spec = params["sweeps"][args.sweep]
     settings = settings_of(params)
+    swept_zeta = args.sweep in ZETA_SWEEPS
+    if swept_zeta:  # the model's ζ is set at every point; build it at the first one
+        params["zeta"] = float(spec["zeta" if args.sweep == "regime" else "range"]["start"])
     model, dm, orders = load_model(params, args.meshing, args.fourier, args.load, order)
     attrs = common_attrs(model, dm, orders, args.load, order, params["te_excitation"])
+    if swept_zeta:  # no nominal damping: ζ is a coordinate of the artefact
+        for key in ("zeta_nominal", "mesh_damping"):
+            attrs.pop(key)
     attrs.update(sweep=args.sweep, chunk=int(args.chunk), chunks=int(spec["chunks"]))
     state = variable(np.array(STATE_NAMES), ("state",), "1", "dimensionless state component")
     sample = variable(np.arange(settings["sampled"], dtype=np.int32), ("sample",), "1",
