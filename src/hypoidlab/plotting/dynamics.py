@@ -21,10 +21,6 @@ CLASS_COLOURS = ("#009E73", "#56B4E9", "#D55E00", "#000000")  # periodic, quasi-
 CLASS_NAMES = ("periodic", "quasi-periodic", "chaotic", "unbounded")
 
 
-#: line style per Fourier order of the LLE figure (colour: the load)
-ORDER_STYLES = ("-", "--", ":", "-.")
-
-
 def _order_key(order: str):
     return (1, 0) if order == "selected" else (0, int(order))
 
@@ -141,21 +137,27 @@ def bifurcation_figure(sweeps: list, xlabel: str, xscale: float = 1.0, passes=("
 
 
 def lle_figure(sweeps: list):
-    """Largest Lyapunov exponent of the up pass vs ω_h, one line per sweep: colour by load, line
-    style by Fourier order."""
-    fig, ax = plt.subplots(figsize=(DOUBLE_COLUMN, 2.4))
+    """Largest Lyapunov exponent of the up pass vs ω_h: one panel per load (the loads' levels
+    differ by less than the exponent's fluctuation along ω_h), one line per Fourier order, the
+    lower orders wider."""
     loads = sorted({float(ds.attrs["load"]) for ds in sweeps})
     orders = sorted({str(ds.attrs["fourier_order"]) for ds in sweeps}, key=_order_key)
-    for ds in sweeps:
+    fig, axes = plt.subplots(len(loads), 1, figsize=(DOUBLE_COLUMN, 1.1 + 1.2 * len(loads)), sharex=True,
+                             squeeze=False)
+    for ds in sorted(sweeps, key=lambda d: _order_key(str(d.attrs["fourier_order"]))):
+        ax = axes[loads.index(float(ds.attrs["load"])), 0]
         k = list(ds["pass"].values).index("up")
-        colour = COLOURS[loads.index(float(ds.attrs["load"])) % len(COLOURS)]
-        style = ORDER_STYLES[orders.index(str(ds.attrs["fourier_order"])) % len(ORDER_STYLES)]
-        ax.plot(ds["value"].values, ds["lle"].values[k], lw=0.7, color=colour, ls=style,
-                label=f"{_load_label(ds)}, order {ds.attrs['fourier_order']}")
-    ax.axhline(0.0, color="0.5", lw=0.5)
-    ax.set_xlabel(r"$\omega_h$")
-    ax.set_ylabel(r"largest Lyapunov exponent (per unit $\tau$)")
-    ax.legend(frameon=False, ncol=2)
+        i = orders.index(str(ds.attrs["fourier_order"]))
+        # widest first: orders that coincide stay visible under the later, thinner lines
+        ax.plot(ds["value"].values, ds["lle"].values[k], lw=max(1.8 - 0.6 * i, 0.5),
+                color=COLOURS[i % len(COLOURS)], alpha=0.7 if i == 0 else 1.0,
+                label=f"order {ds.attrs['fourier_order']} (k: {ds.attrs['tvms_order']}, e: {ds.attrs['te_order']})")
+        ax.set_title(_load_label(ds), loc="left")
+    for ax in axes[:, 0]:
+        ax.axhline(0.0, color="0.5", lw=0.5)
+        ax.set_ylabel(r"LLE (per unit $\tau$)")
+        ax.legend(frameon=False, ncol=len(orders), loc="upper left", fontsize=7)
+    axes[-1, 0].set_xlabel(r"$\omega_h$")
     return fig
 
 
