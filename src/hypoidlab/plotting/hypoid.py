@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.patches import Ellipse
+from matplotlib.patches import Ellipse, Polygon
 
 from .style import DOUBLE_COLUMN, SINGLE_COLUMN, TO_ARCSEC, TO_MICROMETRE, TO_MILLIMETRE
 
@@ -97,10 +97,12 @@ def _plane_direction(tca, side, dzR):
 def pattern(tca, surf, side: str = "drive"):
     """Contact path and ellipses (6.32 µm) on the gear's projected tooth plane (L, h): each ellipse
     drawn to scale (semi-axes a, b) about its path point, the major axis along its projected
-    direction."""
+    direction, cut at the flank boundary (the separation is computed on the flanks' analytic
+    extension; the tooth ends there)."""
     fig, ax = plt.subplots(figsize=(SINGLE_COLUMN * 1.3, SINGLE_COLUMN * 0.8))
     L, h = _boundary(surf, "gear", side)
     ax.plot(L, h, "k-", lw=0.8, label="flank boundary")
+    flank = Polygon(np.column_stack([L, h]), closed=True, transform=ax.transData)
     gL = tca[f"{side}_gear_L"].values * TO_MILLIMETRE
     gh = tca[f"{side}_gear_h"].values * TO_MILLIMETRE
     ax.plot(gL, gh, "r.-", ms=3, lw=0.8, label="contact path")
@@ -120,8 +122,10 @@ def pattern(tca, surf, side: str = "drive"):
         rad = np.hypot(x, y)
         dzR = np.array([d[2], (x * d[0] + y * d[1]) / rad])
         e = _plane_direction(tca, side, dzR)
-        ax.add_patch(Ellipse((gL[i], gh[i]), 2 * a[i] * TO_MILLIMETRE, 2 * b[i] * TO_MILLIMETRE,
-                             angle=np.degrees(np.arctan2(e[1], e[0])), fc="tab:blue", ec="none", alpha=0.35))
+        ellipse = ax.add_patch(Ellipse((gL[i], gh[i]), 2 * a[i] * TO_MILLIMETRE, 2 * b[i] * TO_MILLIMETRE,
+                                       angle=np.degrees(np.arctan2(e[1], e[0])), fc="tab:blue", ec="none",
+                                       alpha=0.35))
+        ellipse.set_clip_path(flank)
     ax.set_aspect("equal")
     ax.set_xlabel("L along the pitch generatrix (mm), toe → heel")
     ax.set_ylabel("h toward the tip (mm)")
