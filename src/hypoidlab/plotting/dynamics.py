@@ -151,7 +151,8 @@ def lle_figure(sweeps: list):
         # widest first: orders that coincide stay visible under the later, thinner lines
         ax.plot(ds["value"].values, ds["lle"].values[k], lw=max(1.8 - 0.6 * i, 0.5),
                 color=COLOURS[i % len(COLOURS)], alpha=0.7 if i == 0 else 1.0,
-                label=f"order {ds.attrs['fourier_order']} (k: {ds.attrs['tvms_order']}, e: {ds.attrs['te_order']})")
+                label=f"order {ds.attrs['fourier_order']} "
+                      f"(k: {ds.attrs['tvms_order']}, e: {ds.attrs['te_order']})")
         ax.set_title(_load_label(ds), loc="left")
     for ax in axes[:, 0]:
         ax.axhline(0.0, color="0.5", lw=0.5)
