@@ -1,6 +1,8 @@
 """3-D FE compliance: element kernel vs scikit-fem, cantilever vs Timoshenko, sector influence
 numbers (reciprocity, convergence with refinement), artefact round trip."""
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -33,7 +35,8 @@ def _cantilever(n_length, n_height, n_width, element, solver="auto"):
     clamp = fe.boundary_facets_where(hm.mesh, lambda p: np.abs(p[0]) < 1e-12)
     tip = fe.boundary_facets_where(hm.mesh, lambda p: np.abs(p[0] - length) < 1e-12)
     model = fe.elastic_model(hm, E, NU, clamp, element, solver)
-    S, _, dA = fe.facet_quadrature(model, tip, 4)
+    quad = fe.facet_quadrature(model, tip, 4)
+    S, dA = quad.S, quad.dA
     mean_uy = np.asarray(S[1] @ np.ones(dA.size)) / dA.sum()  # end-face average of u_y
     U = model.solve(-force * mean_uy[:, None])  # uniform shear traction, total −F along y
     deflection = -(mean_uy @ U[:, 0])
@@ -70,7 +73,7 @@ def refinements(pinion_case):
                                         bore_radius=g.bore_radius, module=g.m, E=g.E, nu=g.nu,
                                         refinement=ref, spec=spec, patch=(0.4, 1.0), intorder=6,
                                         full_gear_correction=0.0)  # the sector part alone
-            for ref in (1.0, 1.5, 2.0)}
+            for ref in (1.0, 1.5, 2.0, 3.0)}
 
 
 def test_maxwell_reciprocity_and_definiteness(refinements):
@@ -88,23 +91,76 @@ def _mid_column_sum(bc, offset, grid_shape):
 
 
 def test_neighbour_blocks_converge_with_refinement(refinements, pinion_case):
+    """The neighbour-tooth response to a mid-flank load changes by < 2 % per step over
+    refinements 1, 1.5, 2, 3 (measured 0.06–1.6 %; not monotone: the cut faces of this 3-tooth
+    sector are clamped next to the neighbour teeth)."""
     shape = pinion_case[3].shape
+    levels = sorted(refinements)
     for offset in (-1, 1):
-        c = [_mid_column_sum(refinements[r], offset, shape) for r in (1.0, 1.5, 2.0)]
-        assert c[0] > 0 and c[2] > 0
-        assert abs(c[2] - c[1]) < abs(c[1] - c[0])  # successive changes shrink
-        assert abs(c[2] - c[1]) < 0.03 * abs(c[2])
+        c = np.array([_mid_column_sum(refinements[r], offset, shape) for r in levels])
+        assert np.all(c > 0)
+        assert np.all(np.abs(np.diff(c)) < 0.02 * np.abs(c[1:]))
 
 
 def test_bulk_self_compliance_converges(refinements, pinion_case):
+    """Successive changes of the bulk self-compliance over refinements 1, 1.5, 2, 3 shrink at
+    every step (measured: 6.3 %, 3.4 %, 2.4 % of the value; order ≈ 0.8 in the element size:
+    the FE resolves the edges of the uniform patch load). With the 0/1 point-in-patch count of
+    the facet quadrature the sequence was erratic (23 %, 3.2 %, 4.5 %)."""
     nu_, nv_ = pinion_case[3].shape
     d = {r: np.diag(refinements[r].block(0)).reshape(nu_, nv_)[:, nv_ // 2] for r in refinements}
-    change_1 = np.abs(d[1.5] - d[1.0]).mean()
-    change_2 = np.abs(d[2.0] - d[1.5]).mean()
-    assert change_2 < 0.5 * change_1
-    assert change_2 < 0.1 * np.abs(d[2.0]).mean()
+    levels = sorted(d)
+    change = [np.abs(d[b] - d[a]).mean() for a, b in itertools.pairwise(levels)]
+    assert change[0] > change[1] > change[2]
+    assert change[2] < 0.03 * np.abs(d[3.0]).mean()
     # the bulk part grows from root to tip (bending), the half-space part is ~uniform
-    assert np.all(np.diff(d[2.0]) > 0)
+    assert np.all(np.diff(d[3.0]) > 0)
+
+
+def _plate_face(order):
+    """Quadrature, tiles and extents of the top face y = 5 mm of a 100 × 10 × 10 mm plate."""
+    hm = fe.extrude_blocks([fe.rectangle_block(0.1, 0.01, 10, 3)], np.linspace(0.0, 0.01, 7))
+    clamp = fe.boundary_facets_where(hm.mesh, lambda p: np.abs(p[0]) < 1e-12)
+    top = fe.boundary_facets_where(hm.mesh, lambda p: np.abs(p[1] - 0.005) < 1e-12)
+    model = fe.elastic_model(hm, E, NU, clamp, "hex27")
+    quad = fe.facet_quadrature(model, top, order)
+    ext = [fe.tile_extent(lambda x, k=k: x[:, k], quad.x, quad.tiles) for k in (0, 2)]
+    return quad.x, quad.dA, [(lo[:, None], hi[:, None]) for _, lo, hi in ext]
+
+
+@pytest.mark.parametrize("order", [4, 8])
+def test_patch_weights_see_the_patch_area(order):
+    """The load patches are the rectangles whose half-space response is removed: the facet
+    quadrature must see their area, for any position of their edges between the points."""
+    xq, dA, (sx, sz) = _plate_face(order)
+    assert dA.sum() == pytest.approx(1e-3, rel=1e-12)
+    rng = np.random.default_rng(1)
+    c = np.column_stack([rng.uniform(0.02, 0.08, 40), rng.uniform(0.003, 0.007, 40)])
+    a_s, a_z = 0.0043, 0.0017  # edges fall anywhere between the quadrature points
+    bounds = (c[:, 0] - a_s, c[:, 0] + a_s, c[:, 1] - a_z, c[:, 1] + a_z)
+    W, area = fe.patch_weights(xq[:, :1], xq[:, 2:], sx, sz, bounds, dA)
+    np.testing.assert_allclose(area, 4 * a_s * a_z, rtol=1e-7)
+    np.testing.assert_allclose(W.T @ dA, 1.0, rtol=1e-12)  # 1 N on every patch
+    # a rectangle reaching past the face's edge z = 10 mm: the facets end there, cut or not
+    edge = (np.array([0.04]), np.array([0.05]), np.array([0.008]), np.array([0.012]))
+    for cut in (None, (False, False, False, np.array([True]))):
+        bounds = edge if cut is None else (*edge[:3], np.array([0.01]))
+        _, area = fe.patch_weights(xq[:, :1], xq[:, 2:], sx, sz, bounds, dA, cut)
+        assert area[0] == pytest.approx(0.01 * 0.002, rel=1e-7)
+
+
+def test_bulk_self_compliance_hardly_depends_on_the_facet_quadrature(pinion_case):
+    """The FE is loaded on the rectangles whose half-space response is removed, at any facet
+    order, so the bulk self-compliance (the difference of the two) moves little between the
+    production order 8 and order 16: measured 3.4 % in the median, 6.2 % at most; with a 0/1
+    point-in-patch count 18.5 % and 68 %."""
+    g, left, right, grid = pinion_case
+    spec = fe.SectorSpec(thickness=2, height=5, neck=1, rim=2, face=3, smoothing=100)
+    kw = dict(z=g.z, face_width=g.b, bore_radius=g.bore_radius, module=g.m, E=g.E, nu=g.nu, spec=spec,
+              patch=(0.4, 1.0), full_gear_correction=0.0)
+    d = [np.diag(fe.compliance_for_grid(left, right, grid, intorder=o, **kw).block(0)) for o in (8, 16)]
+    change = np.abs(d[0] / d[1] - 1)
+    assert np.median(change) < 0.05 and change.max() < 0.1
 
 
 def test_dataset_round_trip(refinements, tmp_path):

@@ -510,18 +510,107 @@ def facet_load_operators(fb, ndof: int) -> list[sp.csr_matrix]:
     return S
 
 
-def facet_quadrature(model: ElasticModel, facets: np.ndarray, intorder: int = 8):
-    """Quadrature of the traction load on ``facets``.
+@dataclass
+class FacetQuadrature:
+    """Quadrature of traction loads on a set of facets (:func:`facet_quadrature`)."""
 
-    Returns ``(S, xq, dxq)``: S list of three sparse (ndof, nq) matrices with
-    S_c[a, q] = φ_a,c(x_q) dA_q (the consistent nodal load of a point force e_c at x_q times the
-    quadrature weight, :func:`facet_load_operators`), xq (nq, 3) the global quadrature points,
-    dxq (nq,) the weights (m²).
-    """
+    S: list  # three sparse (ndof, nq): S_c[a, q] = φ_a,c(x_q) dA_q, the load of a point force e_c at x_q
+    x: np.ndarray  # (nq, 3) m, the points
+    dA: np.ndarray  # (nq,) m², the weights
+    tiles: np.ndarray  # (2, 2, nq, 3) m, the tile of every point (facet_tiles)
+
+    def operator(self, W, normals) -> sp.csr_matrix:
+        """Load/readout operator L (ndof, N) of tractions along −n_j (into the material, ``normals``
+        (N, 3)) with the weights W (nq, N) of :func:`patch_weights` (Σ_q W_qj dA_q = 1): column j
+        is the consistent nodal load Σ_q W_qj dA_q φ(x_q)·(−n_j)."""
+        W = sp.csr_matrix(W)
+        return sp.csr_matrix(sum(self.S[c] @ W.multiply(-normals[:, c][None]).tocsr() for c in range(3)))
+
+
+def facet_quadrature(model: ElasticModel, facets: np.ndarray, intorder: int = 8) -> FacetQuadrature:
+    """Quadrature of the traction load on ``facets`` (tensor Gauss rule exact to ``intorder``):
+    the consistent nodal loads of point forces at the points (:func:`facet_load_operators`), the
+    points, the weights and the tiles (:func:`facet_tiles`)."""
     fb = FacetBasis(model.hexmesh.mesh, ElementVector(ELEMENTS[model.element]()), facets=facets,
                     intorder=intorder)
     xq = np.asarray(fb.global_coordinates()).reshape(3, -1).T
-    return facet_load_operators(fb, model.ndof), xq, fb.dx.ravel()
+    return FacetQuadrature(facet_load_operators(fb, model.ndof), xq, fb.dx.ravel(), facet_tiles(fb))
+
+
+def facet_tiles(fb, eps: float = 1e-7) -> np.ndarray:
+    """The tile of every point of a tensor Gauss rule on quadrilateral facets, (2, 2, nq, 3) m.
+
+    The 1-D rules whose product is the tensor rule split each reference side at the cumulative
+    weights, c_{i−1} ≤ ξ_i ≤ c_i (w_i = c_i − c_{i−1}); the tiles [c_{i−1}, c_i] × [c_{j−1}, c_j]
+    cover the facet and each has its point's weight as area. Mapped with the facet tangents T_k
+    at the point (central differences of step ``eps`` on the reference square), tile q spans
+    x_q + Σ_k τ_k T_k with τ_k ∈ [c_{k,lo} − ξ_k, c_{k,hi} − ξ_k]; returned are the vectors
+    ``tiles[k, 0]`` = (c_{k,lo} − ξ_k) T_k and ``tiles[k, 1]`` = (c_{k,hi} − ξ_k) T_k."""
+    X = np.asarray(fb.X, float)
+    W = np.asarray(fb.W, float)
+    if not (abs(W.sum() - 1.0) < 1e-12 and X.min() > 0.0 and X.max() < 1.0):
+        raise ValueError("facet_tiles: expects a Gauss rule on the unit reference square")
+    out = np.empty((X.shape[0], 2, fb.find.size * X.shape[1], 3))
+    for k in range(X.shape[0]):
+        step = np.zeros_like(X)
+        step[k] = eps
+        T = (np.asarray(fb.mapping.G(X + step, find=fb.find))
+             - np.asarray(fb.mapping.G(X - step, find=fb.find))) / (2 * eps)  # (3, nf, nq)
+        _, which = np.unique(np.round(X[k], 12), return_inverse=True)
+        w1 = np.bincount(which, weights=W)  # 1-D weights (the other direction's sum to 1)
+        hi = np.cumsum(w1)
+        lo = hi - w1
+        for e, c in enumerate((lo, hi)):
+            out[k, e] = (T * (c[which] - X[k])[None, None, :]).reshape(3, -1).T
+    return out
+
+
+def tile_extent(coordinate, x: np.ndarray, tiles: np.ndarray):
+    """(c, lo, hi): a patch coordinate c = ``coordinate(x)`` of the points x (nq, 3) and its
+    offsets over each point's tile (:func:`facet_tiles`), from its values at the ends of the tile
+    sides: the tile spans c + [lo, hi] (bounding box, first order in the tile)."""
+    c0 = coordinate(x)
+    lo = hi = 0.0
+    for side in tiles:
+        d = [coordinate(x + v) - c0 for v in side]
+        lo = lo + np.minimum(*d)
+        hi = hi + np.maximum(*d)
+    return c0, lo, hi
+
+
+def patch_weights(s, t, s_tile, t_tile, bounds, dA, cut=None):
+    """Load/readout weights W (nq, N) of unit uniform tractions over patch rectangles, and the
+    patch areas (N,) that the quadrature sees.
+
+    ``s``, ``t`` (nq, N), or broadcastable: the patch coordinates of the quadrature points;
+    ``s_tile``, ``t_tile`` = (lo, hi) offsets of the coordinates over each point's tile
+    (:func:`tile_extent`); ``bounds`` = (s_lo, s_hi, t_lo, t_hi) (N,) the rectangles; ``dA``
+    (nq,) the weights. A point counts with the share of its tile inside the rectangle (per
+    direction, the overlap of the tile's extent with the bounds), not with a 0/1
+    point-in-rectangle test: the patch area Σ f dA is then exact for edges along the tile sides,
+    and second order otherwise, where the 0/1 count was first order (patches two or three points
+    across saw 0.6–1.4 times their area). The share of a cut tile still acts at its point.
+    ``cut`` = four (N,) bool masks: sides where the rectangle was cut back to the flank's
+    boundary; the facets end there, so a point on the inside counts with its whole tile (0/1
+    test on the point)."""
+    s_lo, s_hi, t_lo, t_hi = bounds
+    cut = cut or (False, False, False, False)
+    inf = np.inf
+
+    def share(c, ext, lo, hi, cut_lo, cut_hi):
+        a, b = c + ext[0], c + ext[1]
+        first = np.maximum(a, np.where(cut_lo, -inf, lo))
+        last = np.minimum(b, np.where(cut_hi, inf, hi))
+        width = np.where(b > a, b - a, 1e-30)  # a side along the other axis: no extent
+        frac = np.clip((last - first) / width, 0.0, 1.0)
+        return frac * ((c >= np.where(cut_lo, lo, -inf)) & (c <= np.where(cut_hi, hi, inf)))
+
+    f = share(s, s_tile, s_lo, s_hi, cut[0], cut[1]) * share(t, t_tile, t_lo, t_hi, cut[2], cut[3])
+    area = (f * np.asarray(dA)[:, None]).sum(axis=0)
+    if np.any(area <= 0):
+        raise ValueError("flank patches too small for the facet quadrature: increase the patch size "
+                         "or refine the mesh")
+    return f / area[None], area
 
 
 def boundary_facets_where(mesh, predicate) -> np.ndarray:
@@ -714,25 +803,29 @@ def flank_operator(sm: SectorModel, grid, tooth: int, a_s: float, a_z: float, in
     clipped patch rectangles (centres, sides) in developed coordinates.
     """
     facets = _flank_facets(sm, tooth)
-    S, xq, dxq = facet_quadrature(sm.model, facets, intorder)
+    quad = facet_quadrature(sm.model, facets, intorder)
     ang = -2 * math.pi * tooth / sm.z
     c, s = math.cos(ang), math.sin(ang)
-    xq0 = xq[:, :2] @ np.array([[c, s], [-s, c]])  # back to tooth 0
-    sq = _project_arclength(xq0, sm.left)
-    zq = xq[:, 2]
+    back = np.array([[c, s], [-s, c]])  # back to tooth 0
+    # the points and their tiles in the developed coordinates (s along the outline, z)
+    def developed_s(x):
+        return _project_arclength(x[:, :2] @ back, sm.left)
+
+    sq, s_lo_q, s_hi_q = tile_extent(developed_s, quad.x, quad.tiles)
+    zq, z_lo_q, z_hi_q = tile_extent(lambda x: x[:, 2], quad.x, quad.tiles)
     pos = grid.position.reshape(-1, 3)
     nrm = grid.normal.reshape(-1, 3)
     sn = _check_grid_on_outline(grid, sm.left)
     s_max = float(np.sum(np.linalg.norm(np.diff(sm.left, axis=0), axis=1)))
-    inside = ((np.abs(sq[:, None] - sn[None]) <= a_s) & (np.abs(zq[:, None] - pos[None, :, 2]) <= a_z))
-    area = (inside * dxq[:, None]).sum(axis=0)
-    if np.any(area <= 0):
-        raise ValueError("flank patches too small for the facet quadrature: increase the patch size")
-    W = inside / area[None]
+    # the rectangles unclipped: the flank facets end at the tip and at the face ends, where the
+    # clipped rectangles of the near-field removal (_patches) end
+    W, _ = patch_weights(sq[:, None], zq[:, None], (s_lo_q[:, None], s_hi_q[:, None]),
+                         (z_lo_q[:, None], z_hi_q[:, None]),
+                         (sn - a_s, sn + a_s, pos[:, 2] - a_z, pos[:, 2] + a_z), quad.dA)
     cb, sb = math.cos(-ang), math.sin(-ang)
     nrot = np.column_stack([cb * nrm[:, 0] - sb * nrm[:, 1], sb * nrm[:, 0] + cb * nrm[:, 1], nrm[:, 2]])
-    L = sum(S[k] @ sp.csr_matrix(W * (-nrot[:, k])[None]) for k in range(3))
-    return sp.csr_matrix(L), _patches(sn, pos[:, 2], s_max, 0.5 * sm.face_width, a_s, a_z)
+    L = quad.operator(W, nrot)
+    return L, _patches(sn, pos[:, 2], s_max, 0.5 * sm.face_width, a_s, a_z)
 
 
 def block_influence(operator, solve, offsets, chunk: int, say=None):

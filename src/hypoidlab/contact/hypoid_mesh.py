@@ -58,7 +58,6 @@ import time
 from dataclasses import dataclass, replace
 
 import numpy as np
-import scipy.sparse as sp
 from scipy.interpolate import PchipInterpolator, RectBivariateSpline
 from scipy.optimize import brentq
 from skfem import ElementHex2, MeshHex1, MeshHex2
@@ -76,6 +75,7 @@ from .fe import (
     facet_quadrature,
     facets_by_nodes,
     local_dof_positions,
+    patch_weights,
     reference_orientation,
 )
 
@@ -714,21 +714,21 @@ def flank_operator(sector: HypoidSector, model: ElasticModel, grid, tooth: int, 
     # the element size: the quadrature of tooth o runs on a copy of the mesh translated to the
     # centre of that tooth (same topology and DOF numbers; weights and shape values are
     # translation invariant).
-    shift = np.zeros(3)
+    move = np.zeros(3)
     qmodel = model
     if tooth:
         block = sector.blocks[1 + sector.teeth.index(tooth)]
-        shift = block.points.reshape(-1, 3).mean(axis=0) - sector.origin
+        move = block.points.reshape(-1, 3).mean(axis=0) - sector.origin
         mesh = sector.mesh
-        moved = MeshHex2(np.ascontiguousarray(mesh.doflocs - shift[:, None]), mesh.t)
+        moved = MeshHex2(np.ascontiguousarray(mesh.doflocs - move[:, None]), mesh.t)
         qmodel = replace(model, hexmesh=replace(model.hexmesh, mesh=moved))
     try:
-        S, xq, dxq = facet_quadrature(qmodel, facets, intorder)
+        quad = facet_quadrature(qmodel, facets, intorder)
     except Exception as exc:  # skfem's inverse isoparametric map (Newton) on curved facets
         raise ValueError(f"hypoid compliance: facet quadrature of order {intorder} failed on the "
                          f"flank of tooth {tooth} ({exc}); refine the mesh along the face so that a "
                          "lower order suffices") from exc
-    xq = xq + shift + sector.origin  # mesh coordinates → body frame
+    xq = quad.x + move + sector.origin  # mesh coordinates → body frame
     ang = 2 * math.pi * tooth / sector.z_teeth
     g = grid.rotated(ang) if tooth else grid
     pos = np.asarray(g.position, float).reshape(-1, 3)
@@ -738,14 +738,19 @@ def flank_operator(sector: HypoidSector, model: ElasticModel, grid, tooth: int, 
     t = np.einsum("qjk,jk->qj", d, et)
     surf = sector.drive_surface(tooth)
     s_lo, s_hi, t_lo, t_hi = _edge_clip(surf, pos, es, et, a_s, a_z)
-    inside = (s >= s_lo) & (s <= s_hi) & (t >= t_lo) & (t <= t_hi)
-    area = (inside * dxq[:, None]).sum(axis=0)
-    if np.any(area <= 0):
-        raise ValueError("hypoid compliance: a flank patch holds no quadrature point; increase the "
-                         "patch size or refine the mesh")
-    W = inside / area[None]
-    L = sum(S[k] @ sp.csr_matrix(W * (-n[:, k])[None]) for k in range(3))
-    return sp.csr_matrix(L), (s_lo, s_hi, t_lo, t_hi)
+    # every point's tile in every patch's tangent coordinates (linear: offsets = side vectors · axes)
+    ext = [[np.zeros((1, 1)), np.zeros((1, 1))] for _ in range(2)]
+    for side in quad.tiles:
+        for axis, frame in enumerate((es, et)):
+            d = [v @ frame.T for v in side]
+            ext[axis][0] = ext[axis][0] + np.minimum(*d)
+            ext[axis][1] = ext[axis][1] + np.maximum(*d)
+    cut = (s_lo > -a_s, s_hi < a_s, t_lo > -a_z, t_hi < a_z)
+    try:
+        W, _ = patch_weights(s, t, ext[0], ext[1], (s_lo, s_hi, t_lo, t_hi), quad.dA, cut)
+    except ValueError as exc:
+        raise ValueError(f"hypoid compliance: {exc}") from None
+    return quad.operator(W, n), (s_lo, s_hi, t_lo, t_hi)
 
 
 def patch_quadrature_order(sector: HypoidSector, a_s: float, a_z: float, minimum: int = 8) -> int:
