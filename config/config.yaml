@@ -190,8 +190,8 @@ dynamics:
       orders: [selected]
     backlash:
       # where the paper's transition to chaos with growing backlash is: light load, omega_h in the
-      # middle of the 30 N m chaotic band of the regime map at zeta = 0.06 (omega_h 1.28-1.35,
-      # docs/dynamics.md); 500 N m for contrast
+      # middle of the 30 N m chaotic band of the regime map at zeta = 0.06 (omega_h 1.26-1.34 at
+      # zeta 0.056, 1.28-1.33 at 0.064; docs/dynamics.md); 500 N m for contrast
       range:
         start: 0.0
         stop: 5.0e-05

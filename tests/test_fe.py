@@ -92,7 +92,7 @@ def _mid_column_sum(bc, offset, grid_shape):
 
 def test_neighbour_blocks_converge_with_refinement(refinements, pinion_case):
     """The neighbour-tooth response to a mid-flank load changes by < 2 % per step over
-    refinements 1, 1.5, 2, 3 (measured 0.06–1.6 %; not monotone: the cut faces of this 3-tooth
+    refinements 1, 1.5, 2, 3 (measured 0.06–1.5 %; not monotone: the cut faces of this 3-tooth
     sector are clamped next to the neighbour teeth)."""
     shape = pinion_case[3].shape
     levels = sorted(refinements)
