@@ -52,7 +52,7 @@ def test_mean_mesh_stiffness_against_iso(verification):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "FE-LTCA mean mesh stiffness is ~15.4 % below the potential-energy method. Verified cause: "
+    "FE-LTCA mean mesh stiffness is ~15.3 % below the potential-energy method. Verified cause: "
     "the FE bodies couple adjacent loaded teeth (a load on one tooth deflects its neighbour), which "
     "lowers the double-contact stiffness by ~20 % below the sum of the single pairs; the classical "
     "PEM adds independent pairs. Per pair FE and PEM agree within 3 %, the FE sum of single pairs "
