@@ -20,6 +20,7 @@ from hypoidlab.contact.hypoid_mesh import (
     Support,
     SyntheticBevel,
     flank_operator,
+    flank_patches,
     hypoid_compliance,
     hypoid_sector,
     reciprocity_measures,
@@ -159,6 +160,18 @@ def skew_member():
                                    module=0.004, spec=spec, element="hex27", intorder=6,
                                    fillets=_fillets(sb, drive, 0.0004, rows=9))
     return bc, sector, drive
+
+
+def test_patches_are_the_clipped_rectangles(skew_member):
+    """The FE load patches are the rectangles whose half-space response is removed: on every
+    tooth, the area the facet quadrature sees is the clipped rectangle's (measured −1.1 … +1.4 %,
+    +3.2 % at the tip–heel corner), also for the patches at the flank's corners, whose clip
+    depends on an edge ending exactly at the node (−48 % there when round-off lost the clip)."""
+    bc, sector, drive = skew_member
+    a_s, a_z = bc.patch
+    for tooth in (-1, 0, 1):
+        area, (s_lo, s_hi, t_lo, t_hi) = flank_patches(sector, sector.model, drive, tooth, a_s, a_z, 6)[2::2]
+        np.testing.assert_allclose(area, (s_hi - s_lo) * (t_hi - t_lo), rtol=0.05)
 
 
 def test_maxwell_reciprocity(skew_member):

@@ -672,8 +672,10 @@ def hypoid_sector(drive, coast, z_teeth: int, support: Support, spec: MeshSpec =
 # flank load patches and influence numbers
 # ----------------------------------------------------------------------------------------------
 def _crossing(x: np.ndarray, y: np.ndarray, default: float) -> float:
-    """y interpolated where the edge coordinate x crosses 0 (``default`` when it does not)."""
-    if not x.min() <= 0 <= x.max():
+    """y interpolated where the edge coordinate x crosses 0 (``default`` when it does not). An end
+    of the edge within round-off of 0 (a node on the flank's corner) counts as a crossing."""
+    tol = 1e-9 * float(np.abs(x).max())
+    if not (x.min() <= tol and x.max() >= -tol):
         return default
     o = np.argsort(x)
     return float(np.interp(0.0, x[o], y[o]))
@@ -708,6 +710,15 @@ def flank_operator(sector: HypoidSector, model: ElasticModel, grid, tooth: int, 
 
     Also returns the clipped patch rectangles (s_lo, s_hi, t_lo, t_hi) in the node tangent planes.
     """
+    quad, W, _, n, rects = flank_patches(sector, model, grid, tooth, a_s, a_z, intorder)
+    return quad.operator(W, n), rects
+
+
+def flank_patches(sector: HypoidSector, model: ElasticModel, grid, tooth: int, a_s: float,
+                  a_z: float, intorder: int = 8):
+    """The patches of :func:`flank_operator`: (facet quadrature, weights W (nq, N), the patch
+    areas the quadrature sees (N,), the normals n (N, 3) of the grid on ``tooth``, the clipped
+    rectangles (s_lo, s_hi, t_lo, t_hi))."""
     facets = sector.drive_facets(tooth)
     # The inverse isoparametric map of the facet quadrature (Newton, absolute tolerance on the
     # reference coordinates summed over a facet's points) needs coordinates that are small against
@@ -742,15 +753,15 @@ def flank_operator(sector: HypoidSector, model: ElasticModel, grid, tooth: int, 
     ext = [[np.zeros((1, 1)), np.zeros((1, 1))] for _ in range(2)]
     for side in quad.tiles:
         for axis, frame in enumerate((es, et)):
-            d = [v @ frame.T for v in side]
-            ext[axis][0] = ext[axis][0] + np.minimum(*d)
-            ext[axis][1] = ext[axis][1] + np.maximum(*d)
-    cut = (s_lo > -a_s, s_hi < a_s, t_lo > -a_z, t_hi < a_z)
+            ends = [v @ frame.T for v in side]
+            ext[axis][0] = ext[axis][0] + np.minimum(*ends)
+            ext[axis][1] = ext[axis][1] + np.maximum(*ends)
+    clipped = (s_lo > -a_s, s_hi < a_s, t_lo > -a_z, t_hi < a_z)
     try:
-        W, _ = patch_weights(s, t, ext[0], ext[1], (s_lo, s_hi, t_lo, t_hi), quad.dA, cut)
+        W, area = patch_weights(s, t, ext[0], ext[1], (s_lo, s_hi, t_lo, t_hi), quad.dA, clipped)
     except ValueError as exc:
         raise ValueError(f"hypoid compliance: {exc}") from None
-    return quad.operator(W, n), (s_lo, s_hi, t_lo, t_hi)
+    return quad, W, area, n, (s_lo, s_hi, t_lo, t_hi)
 
 
 def patch_quadrature_order(sector: HypoidSector, a_s: float, a_z: float, minimum: int = 8) -> int:
