@@ -90,10 +90,11 @@ def _mid_column_sum(bc, offset, grid_shape):
     return bc.block(offset)[:, j].sum()
 
 
-def test_neighbour_blocks_converge_with_refinement(refinements, pinion_case):
+def test_neighbour_blocks_change_little_with_refinement(refinements, pinion_case):
     """The neighbour-tooth response to a mid-flank load changes by < 2 % per step over
     refinements 1, 1.5, 2, 3 (measured 0.06–1.5 %; not monotone: the cut faces of this 3-tooth
-    sector are clamped next to the neighbour teeth)."""
+    sector are clamped next to the neighbour teeth; on the whole gear, without cut faces, the
+    same sums converge monotonically)."""
     shape = pinion_case[3].shape
     levels = sorted(refinements)
     for offset in (-1, 1):
@@ -104,8 +105,7 @@ def test_neighbour_blocks_converge_with_refinement(refinements, pinion_case):
 
 def test_bulk_self_compliance_converges(refinements, pinion_case):
     """Successive changes of the bulk self-compliance over refinements 1, 1.5, 2, 3 shrink at
-    every step (measured: 6.3 %, 3.4 %, 2.4 % of the value; order ≈ 0.8 in the element size:
-    the FE resolves the edges of the uniform patch load). With the 0/1 point-in-patch count of
+    every step (measured: 6.3 %, 3.4 %, 2.4 % of the value). With the 0/1 point-in-patch count of
     the facet quadrature the sequence was erratic (23 %, 3.2 %, 4.5 %)."""
     nu_, nv_ = pinion_case[3].shape
     d = {r: np.diag(refinements[r].block(0)).reshape(nu_, nv_)[:, nv_ // 2] for r in refinements}
@@ -161,6 +161,20 @@ def test_bulk_self_compliance_hardly_depends_on_the_facet_quadrature(pinion_case
     d = [np.diag(fe.compliance_for_grid(left, right, grid, intorder=o, **kw).block(0)) for o in (8, 16)]
     change = np.abs(d[0] / d[1] - 1)
     assert np.median(change) < 0.05 and change.max() < 0.1
+
+
+def test_whole_gear_blocks_are_reciprocal(pinion_case):
+    """On the whole gear (no cut faces) tooth o's response to a load on tooth 0 is, by rotation
+    and Maxwell–Betti, the transpose of tooth 0's response to a load on tooth −o: the load
+    operators of the other teeth are the rotated copies of tooth 0's (C[+o] = C[−o]ᵀ)."""
+    g, left, right, grid = pinion_case
+    spec = fe.SectorSpec(thickness=2, height=5, neck=1, rim=2, face=3, smoothing=100)
+    bc = fe.compliance_for_grid(left, right, grid, z=g.z, face_width=g.b, bore_radius=g.bore_radius,
+                                module=g.m, E=g.E, nu=g.nu, n_teeth=g.z, spec=spec, patch=(0.4, 1.0),
+                                intorder=6, full_gear_correction=0.0)
+    for o in (1, 2):
+        assert np.abs(bc.block(o) - bc.block(-o).T).max() < 1e-9 * np.abs(bc.block(o)).max()
+    assert np.abs(bc.block(1) - bc.block(1).T).max() > 1e-3 * np.abs(bc.block(1)).max()  # not trivially
 
 
 def test_dataset_round_trip(refinements, tmp_path):

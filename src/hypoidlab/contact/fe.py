@@ -537,13 +537,14 @@ def facet_quadrature(model: ElasticModel, facets: np.ndarray, intorder: int = 8)
     return FacetQuadrature(facet_load_operators(fb, model.ndof), xq, fb.dx.ravel(), facet_tiles(fb))
 
 
-def facet_tiles(fb, eps: float = 1e-7) -> np.ndarray:
+def facet_tiles(fb, eps: float = 0.25) -> np.ndarray:
     """The tile of every point of a tensor Gauss rule on quadrilateral facets, (2, 2, nq, 3) m.
 
     The 1-D rules whose product is the tensor rule split each reference side at the cumulative
     weights, c_{i−1} ≤ ξ_i ≤ c_i (w_i = c_i − c_{i−1}); the tiles [c_{i−1}, c_i] × [c_{j−1}, c_j]
     cover the facet and each has its point's weight as area. Mapped with the facet tangents T_k
-    at the point (central differences of step ``eps`` on the reference square), tile q spans
+    at the point (central differences of step ``eps`` on the reference square: exact for the
+    polynomial facet maps of Lagrange hexahedra, which are at most quadratic in each coordinate), tile q spans
     x_q + Σ_k τ_k T_k with τ_k ∈ [c_{k,lo} − ξ_k, c_{k,hi} − ξ_k]; returned are the vectors
     ``tiles[k, 0]`` = (c_{k,lo} − ξ_k) T_k and ``tiles[k, 1]`` = (c_{k,hi} − ξ_k) T_k."""
     X = np.asarray(fb.X, float)
@@ -589,20 +590,21 @@ def patch_weights(s, t, s_tile, t_tile, bounds, dA, cut=None):
     direction, the overlap of the tile's extent with the bounds), not with a 0/1
     point-in-rectangle test: the patch area Σ f dA is then exact for edges along the tile sides,
     and second order otherwise, where the 0/1 count was first order (patches two or three points
-    across saw 0.6–1.4 times their area). The share of a cut tile still acts at its point.
-    ``cut`` = four (N,) bool masks: sides where the rectangle was cut back to the flank's
-    boundary; the facets end there, so a point on the inside counts with its whole tile (0/1
-    test on the point)."""
+    across saw 0.6–1.4 times their area). The share of a tile that a patch edge divides still
+    acts at the tile's point. ``cut`` = four (N,) bool masks: sides where the rectangle was
+    clipped at the flank's boundary; the facets end there, so a point on the inside counts with
+    its whole tile (0/1 test on the point)."""
     s_lo, s_hi, t_lo, t_hi = bounds
-    cut = cut or (False, False, False, False)
+    cut = (False, False, False, False) if cut is None else cut
     inf = np.inf
 
     def share(c, ext, lo, hi, cut_lo, cut_hi):
         a, b = c + ext[0], c + ext[1]
-        first = np.maximum(a, np.where(cut_lo, -inf, lo))
-        last = np.minimum(b, np.where(cut_hi, inf, hi))
-        width = np.where(b > a, b - a, 1e-30)  # a side along the other axis: no extent
-        frac = np.clip((last - first) / width, 0.0, 1.0)
+        lo_, hi_ = np.where(cut_lo, -inf, lo), np.where(cut_hi, inf, hi)
+        first, last = np.maximum(a, lo_), np.minimum(b, hi_)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            frac = np.where(b > a, np.clip((last - first) / (b - a), 0.0, 1.0),
+                            (c >= lo_) & (c <= hi_))  # a tile without extent: its point decides
         return frac * ((c >= np.where(cut_lo, lo, -inf)) & (c <= np.where(cut_hi, hi, inf)))
 
     f = share(s, s_tile, s_lo, s_hi, cut[0], cut[1]) * share(t, t_tile, t_lo, t_hi, cut[2], cut[3])
