@@ -169,9 +169,11 @@ def run(args):
     spec = params["sweeps"][args.sweep]
     settings = settings_of(params)
     swept_zeta = args.sweep in ZETA_SWEEPS
-    if swept_zeta:  # the model's ζ is set at every point; build it at the first one
-        params["zeta"] = float(spec["zeta" if args.sweep == "regime" else "range"]["start"])
-    model, dm, orders = load_model(params, args.meshing, args.fourier, args.load, order)
+    # the model's ζ is set at every point of those sweeps; it is built at the first one
+    first = {}
+    if swept_zeta:
+        first["zeta"] = float(spec["zeta" if args.sweep == "regime" else "range"]["start"])
+    model, dm, orders = load_model({**params, **first}, args.meshing, args.fourier, args.load, order)
     attrs = common_attrs(model, dm, orders, args.load, order, params["te_excitation"])
     if swept_zeta:  # no nominal damping: ζ is a coordinate of the artefact
         for key in ("zeta_nominal", "mesh_damping"):
