@@ -170,7 +170,8 @@ def test_patches_are_the_clipped_rectangles(skew_member):
     bc, sector, drive = skew_member
     a_s, a_z = bc.patch
     for tooth in (-1, 0, 1):
-        area, (s_lo, s_hi, t_lo, t_hi) = flank_patches(sector, sector.model, drive, tooth, a_s, a_z, 6)[2::2]
+        _, _, area, _, rect = flank_patches(sector, sector.model, drive, tooth, a_s, a_z, 6)
+        s_lo, s_hi, t_lo, t_hi = rect
         np.testing.assert_allclose(area, (s_hi - s_lo) * (t_hi - t_lo), rtol=0.05)
 
 
