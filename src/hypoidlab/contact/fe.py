@@ -380,11 +380,11 @@ class ElasticModel:
         """Displacements (ndof, m) for loads ``rhs`` (ndof, m) in one block solve."""
         rhs = np.asarray(rhs)
         out = np.zeros((self.ndof, rhs.shape[1]))
-        b = np.ascontiguousarray(rhs[self.free])
-        if self.solver == "pardiso":
+        if self.solver == "pardiso":  # PARDISO takes column-major right-hand sides: gather into one
+            b = np.take(rhs, self.free, axis=0, out=np.empty((self.free.size, rhs.shape[1]), order="F"))
             out[self.free] = self.lu.solve(self.matrix, b).reshape(b.shape)
         else:
-            out[self.free] = self.lu.solve(b)
+            out[self.free] = self.lu.solve(np.ascontiguousarray(rhs[self.free]))
         return out
 
 
