@@ -77,6 +77,7 @@ from .fe import (
     local_dof_positions,
     patch_weights,
     reference_orientation,
+    tile_extent,
 )
 
 
@@ -744,21 +745,15 @@ def flank_patches(sector: HypoidSector, model: ElasticModel, grid, tooth: int, a
     g = grid.rotated(ang) if tooth else grid
     pos = np.asarray(g.position, float).reshape(-1, 3)
     n, es, et = boussinesq.tangent_frames(g)
-    d = xq[:, None, :] - pos[None]  # (nq, N, 3)
-    s = np.einsum("qjk,jk->qj", d, es)
-    t = np.einsum("qjk,jk->qj", d, et)
+    # every point and its tile in every patch's tangent coordinates (x − r_j)·e_j, (nq, N)
+    ps, pt = np.einsum("jk,jk->j", pos, es), np.einsum("jk,jk->j", pos, et)
+    s, *s_tile = tile_extent(lambda x: x @ es.T - ps, xq, quad.tiles)
+    t, *t_tile = tile_extent(lambda x: x @ et.T - pt, xq, quad.tiles)
     surf = sector.drive_surface(tooth)
     s_lo, s_hi, t_lo, t_hi = _edge_clip(surf, pos, es, et, a_s, a_z)
-    # every point's tile in every patch's tangent coordinates (linear: offsets = side vectors · axes)
-    ext = [[np.zeros((1, 1)), np.zeros((1, 1))] for _ in range(2)]
-    for side in quad.tiles:
-        for axis, frame in enumerate((es, et)):
-            ends = [v @ frame.T for v in side]
-            ext[axis][0] = ext[axis][0] + np.minimum(*ends)
-            ext[axis][1] = ext[axis][1] + np.maximum(*ends)
     clipped = (s_lo > -a_s, s_hi < a_s, t_lo > -a_z, t_hi < a_z)
     try:
-        W, area = patch_weights(s, t, ext[0], ext[1], (s_lo, s_hi, t_lo, t_hi), quad.dA, clipped)
+        W, area = patch_weights(s, t, s_tile, t_tile, (s_lo, s_hi, t_lo, t_hi), quad.dA, clipped)
     except ValueError as exc:
         raise ValueError(f"hypoid compliance: {exc}") from None
     return quad, W, area, n, (s_lo, s_hi, t_lo, t_hi)
