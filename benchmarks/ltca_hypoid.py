@@ -117,7 +117,7 @@ def main(argv=None):
                        placement_of(surfaces, "gear", side, z2))
     E, nu = float(blank["youngs_modulus"]), float(blank["poisson_ratio"])
     t0 = time.perf_counter()
-    contact = flank_influence(cells, E, nu, E, nu, order=lt["contact_order"], near=lt["contact_near"])
+    contact = flank_influence(cells, E, nu, E, nu, near=lt["contact_near"])
     out["contact_compliance_time_s"] = time.perf_counter() - t0
 
     def make_model(backend="compiled"):
@@ -129,8 +129,7 @@ def main(argv=None):
 
     def timed(model, loads):
         t0, c0 = time.perf_counter(), time.process_time()
-        res = run_hypoid_ltca(model, loads, lt["n_roll"], kkt_tol=lt["kkt_tolerance"],
-                              readout_order=lt["contact_order"])
+        res = run_hypoid_ltca(model, loads, lt["n_roll"], kkt_tol=lt["kkt_tolerance"])
         return res, time.perf_counter() - t0, time.process_time() - c0
 
     t0 = time.perf_counter()  # compile or load the cached kernel once, outside the timings

@@ -82,7 +82,7 @@ def main():
     def model():
         geo = PairGeometry(grids["pinion"], grids["gear"], pin, gear)
         contact = flank_influence(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E, pair.gear.nu,
-                                  order=lt_p["contact_order"], near=lt_p["contact_near"])
+                                  near=lt_p["contact_near"])
         return LTCAModel(geo, comp["pinion"], comp["gear"], contact, n_pairs=lt_p["n_pairs"],
                          phi2_ref=ref, cutoff=lt_p["separation_cutoff"],
                          subsamples=tuple(lt_p["cell_samples"]))

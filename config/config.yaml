@@ -38,7 +38,6 @@ spur:
     cell_samples: [7, 1]
     single_pair_stiffness: true
     contact_near: 3
-    contact_order: 6
     reference_pinion_speed: 104.71975511965977
   verify:
     torque: 210.0
@@ -124,7 +123,6 @@ hypoid:
     separation_cutoff: 3.0e-05
     contact_refinement: 1
     contact_near: 3
-    contact_order: 6
     single_pair: false
     kkt_tolerance: 1.0e-08
     edge_share_threshold: 0.001

@@ -40,6 +40,43 @@ def test_far_field_tends_to_point_load():
     assert C[0, 0] == pytest.approx((1 - NU**2) / (np.pi * E * r), rel=1e-4)
 
 
+def _gauss_patch_mean(dx, dy, X, Y, dxs, dys, order):
+    """Mean over the receiving rectangle (at the origin) of rectangle_integral by an order²
+    Gauss rule: an independent approximation of patch_mean_integral."""
+    g, w = np.polynomial.legendre.leggauss(order)
+    acc = 0.0
+    for ga, wa in zip(g, w):
+        for gb, wb in zip(g, w):
+            acc = acc + 0.25 * wa * wb * bq.rectangle_integral(0.5 * ga * dx, 0.5 * gb * dy, X, Y, dxs, dys)
+    return acc
+
+
+@pytest.mark.parametrize("case", [
+    (0.0, 0.0, 1.0, 1.0, 1.0, 1.0),      # self term of a square
+    (0.3, -0.2, 1.0, 0.5, 0.7, 1.3),     # overlapping, different sides
+    (1.0, 0.0, 1.0, 2.0, 1.0, 2.0),      # touching along a side
+    (1.0, 1.0, 1.0, 1.0, 1.0, 1.0),      # touching at a corner
+    (2.5, 1.5, 1.0, 0.4, 0.3, 2.0),      # separated
+    (0.1, 0.05, 3.0, 0.2, 0.5, 0.5),     # long narrow receiving cell over a small source
+])
+def test_patch_mean_integral_closed_form_matches_nested_quadrature(case):
+    X, Y, dx, dy, dxs, dys = case
+    exact = bq.patch_mean_integral(0.0, 0.0, dx, dy, X, Y, dxs, dys)
+    ref = integrate.dblquad(lambda y, x: float(bq.rectangle_integral(x, y, X, Y, dxs, dys)),
+                            -dx / 2, dx / 2, -dy / 2, dy / 2, epsabs=1e-13, epsrel=1e-12)[0] / (dx * dy)
+    assert exact == pytest.approx(ref, rel=1e-11)
+    # the compiled scalar form is the same formula
+    assert bq._patch_mean_at(X, Y, dx, dy, dxs, dys) == pytest.approx(exact, rel=1e-12)
+    # the unit square's self term: 4 [ln(1 + √2) − (√2 − 1)/3] (the known closed form)
+    if case[:4] == (0.0, 0.0, 1.0, 1.0):
+        assert exact == pytest.approx(4 * (np.log(1 + np.sqrt(2)) - (np.sqrt(2) - 1) / 3), rel=1e-14)
+    # a Gauss rule on the receiving cell converges to it, slowly where the source edges cross
+    # the receiving cell (measured at 6² points, the rule used before: 4e-4 for the square's
+    # self term, 7e-3 overlapping, 10 % for the small source under the long cell)
+    errs = [abs(_gauss_patch_mean(dx, dy, X, Y, dxs, dys, k) / exact - 1) for k in (4, 16, 64)]
+    assert errs[2] < 1e-3 and errs[2] < errs[0]
+
+
 def test_patch_matrix_against_brute_force_average():
     xc = np.array([0.0, 0.8e-3, 4e-3])
     yc = np.array([0.0, 0.3e-3, -2e-3])
@@ -54,7 +91,8 @@ def test_patch_matrix_against_brute_force_average():
         brute = bq.influence_matrix(X.ravel(), Y.ravel(), xc, yc, dx, dy, E, NU).mean(axis=0)
         dist = np.hypot(xc - xc[i], yc - yc[i])
         size = np.maximum(np.maximum(dx, dy), max(dx[i], dy[i]))
-        # Gauss-averaged near pairs; centre value beyond 3 sizes: error ≈ (size/dist)²/24
+        # exact near pairs (the brute-force midpoint average is good to ~1e-4); centre value beyond
+        # 3 sizes: error ≈ (size/dist)²/24
         tol = np.where(dist < 3 * size, 2e-4, 1.5 * (size / np.maximum(dist, 1e-12))**2 / 24)
         assert np.all(np.abs(P[i] / brute - 1) < tol)
 
@@ -132,12 +170,12 @@ def test_skewed_grid_cells_at_their_true_positions_and_areas():
         for i, j in ((0, P.shape[0] - 1), (40, 40 + 3 * 11 + 3), (40 + 3 * 11, 40 + 3)):
             x, y = cells.offsets(i, j)
             assert np.hypot(x, y) == pytest.approx(np.linalg.norm(P[j] - P[i]), rel=1e-12)
-        C = bq.flank_influence(g, E, NU, E, NU, order=6, near=3)
+        C = bq.flank_influence(g, E, NU, E, NU, near=3)
         # row blocks equal the whole matrix at once
-        np.testing.assert_array_equal(cells.influence(E, NU, E, NU, 6, 3, block=7),
-                                      cells.influence(E, NU, E, NU, 6, 3, block=every.size))
+        np.testing.assert_array_equal(cells.influence(E, NU, E, NU, 3, block=7),
+                                      cells.influence(E, NU, E, NU, 3, block=every.size))
         X, Y = cells.offsets(every[:, None], every[None, :])
-        whole = bq.patch_matrix_offsets(X, Y, cells.width, cells.height, E, NU, E, NU, 6, 3)
+        whole = bq.patch_matrix_offsets(X, Y, cells.width, cells.height, E, NU, E, NU, 3)
         np.testing.assert_array_equal(C, whole)
         K = bq.compliance_factor(E, NU, E, NU)
         far = np.linalg.norm(P[0] - P[-1])
@@ -149,10 +187,11 @@ def test_skewed_grid_cells_at_their_true_positions_and_areas():
 def test_touching_cells_of_a_skewed_grid_averaged_whatever_their_grid_indices():
     """At a u–v angle of 45° a cell of the next face row touches cells up to 3 profile steps
     away; every touching pair must get the displacement averaged over the receiving cell (the
-    window is physical distance, not grid steps), which a fine quadrature reproduces."""
+    window is physical distance, not grid steps), which a fine quadrature of the centre-point
+    integral over the receiving cell reproduces."""
     g = _skewed_grid(45.0)
     cells = bq.flank_cells(g)
-    C = bq.flank_influence(g, E, NU, E, NU, order=8, near=3)
+    C = bq.flank_influence(g, E, NU, E, NU, near=3)
     every = np.arange(cells.width.size)
     X, Y = cells.offsets(every[:, None], every[None, :])
     w, h = cells.width, cells.height
@@ -162,8 +201,7 @@ def test_touching_cells_of_a_skewed_grid_averaged_whatever_their_grid_indices():
     far_index = touching & (np.abs(iu[:, None] - iu[None, :]) >= 3)
     assert far_index.any()  # the case the grid-step window missed
     rows, cols = np.nonzero(touching)
-    ref = bq.patch_mean_integral(0.0, 0.0, w[rows], h[rows], X[rows, cols], Y[rows, cols], w[cols], h[cols],
-                                 16)
+    ref = _gauss_patch_mean(w[rows], h[rows], X[rows, cols], Y[rows, cols], w[cols], h[cols], 16)
     A = np.zeros_like(C)
     A[rows, cols] = bq.compliance_factor(E, NU, E, NU) * ref / (w[cols] * h[cols])
     A = 0.5 * (A + A.T)

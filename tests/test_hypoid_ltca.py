@@ -72,7 +72,7 @@ def _model(spur, rebody=False, frame=None, n_pairs=3, scale=2e-11):
     pin2 = MemberPlacement(frame @ pin.axis, frame @ pin.centre, frame @ mount, pin.z)
     gear2 = MemberPlacement(frame @ gear.axis, frame @ gear.centre, frame @ gear.mount, gear.z)
     geo = PairGeometry(gp, gg, pin2, gear2)
-    contact = flank_influence(gp, E, NU, E, NU, order=4, near=1.5)
+    contact = flank_influence(gp, E, NU, E, NU, near=1.5)
     return HypoidLTCAModel(geo, cp, _kernel(gg, scale), contact, n_pairs=n_pairs, phi2_ref=phi2_ref)
 
 
@@ -195,7 +195,7 @@ def test_contact_beyond_the_truncated_gear_grid_is_an_error(spur):
     short = flank_grid(pair.gear, "drive", n_profile=13, n_face=5, member="gear",
                        r_start=grid_start_radius(pair, "gear", 0.02))
     geo = PairGeometry(gp, short, pin, gear)
-    contact = flank_influence(gp, E, NU, E, NU, order=4, near=1.5)
+    contact = flank_influence(gp, E, NU, E, NU, near=1.5)
     model = HypoidLTCAModel(geo, _kernel(gp, 2e-11), _kernel(short, 2e-11), contact, n_pairs=3,
                             phi2_ref=phi2_ref)
     with pytest.raises(HypoidLTCAError, match=r"pinion angle .* gear torque 1200 N m: contact beyond the "
@@ -389,7 +389,7 @@ def test_ced_from_load_centre_displacements(spur, base):
     p1 = np.zeros_like(r.solution.p)
     p1[k0] = 1.0
     one = dataclasses.replace(r, solution=dataclasses.replace(r.solution, p=p1))
-    _, w, _, _, _ = load_centre_displacements(model, pos, one, order=6)
+    _, w, _, _, _ = load_centre_displacements(model, pos, one)
     a = int(r.cells_pair[k0])
     Cp = pos.C[:, k0] if pos.C.shape[0] == r.cells_pair.size else model.assemble(
         pos, r.cells_pair, r.cells_node, r.cells_pair, r.cells_node)[:, k0]
@@ -453,7 +453,7 @@ def test_refined_contact_cells_on_the_fe_grid(spur, base):
     scale = 2e-11
     cells = FlankSurface(gp).resample(2)
     geo = PairGeometry(cells, gg, pin, gear)
-    contact = flank_influence(cells, E, NU, E, NU, order=4, near=3)
+    contact = flank_influence(cells, E, NU, E, NU, near=3)
     model = HypoidLTCAModel(geo, _kernel(gp, scale), _kernel(gg, scale), contact, n_pairs=3,
                             phi2_ref=phi2_ref)
     nv_f, nv_c = cells.v.size, gp.v.size

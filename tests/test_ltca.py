@@ -115,7 +115,7 @@ def test_hertz_line_contact():
     pos = np.stack(np.broadcast_arrays(x[:, None], 0 * x[:, None] + 0 * zz[None], zz[None]), -1)
     grid = FlankGrid(pos, np.tile([0.0, 1.0, 0.0], (*pos.shape[:2], 1)), tributary_area(pos),
                      np.zeros(pos.shape[:2]), np.zeros(pos.shape[:2]), x, zz)
-    C = flank_influence(grid, E, nu, E, nu, order=6, near=3)
+    C = flank_influence(grid, E, nu, E, nu, near=3)
     s = np.repeat(x**2 / (2 * R), zz.size)
     sol = solve_load_distribution(C, s, np.ones(s.size), w * L)
     p = sol.p.reshape(x.size, zz.size)
@@ -135,7 +135,7 @@ def spur_run(pair):
     grids = grids_of(pair, 17, 4)
     N = 17 * 4
     contact = flank_influence(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E,
-                              pair.gear.nu, order=3, near=1.5)
+                              pair.gear.nu, near=1.5)
     model = spur_model(pair, grids, beam_compliance(grids["pinion"], pair.pinion.rf),
                        beam_compliance(grids["gear"], pair.gear.rf), contact)
     assert contact.shape == (N, N)
@@ -208,7 +208,7 @@ def test_stage_writes_valid_meshing(tmp_path, pair):
 
     # the stand-in beam compliance is softer than the FE's: the loaded tips reach further down
     gds = _stage_inputs(tmp_path, pair, 0.25)
-    params = {"loads": [300, 100], "n_roll": 8, "cycles": 1, "contact_near": 1.5, "contact_order": 2}
+    params = {"loads": [300, 100], "n_roll": 8, "cycles": 1, "contact_near": 1.5}
     rc = main(["spur-ltca", "--params", json.dumps(params), "--geometry", str(tmp_path / "geometry.nc"),
                "--compliance", str(tmp_path / "compliance.nc"), "--out", str(tmp_path / "meshing.nc")])
     assert rc == 0
@@ -237,7 +237,7 @@ def test_stage_stops_on_contact_beyond_the_flank_grids(tmp_path, pair, capsys):
     from hypoidlab.stages.spur_ltca import check_pinion_root
 
     _stage_inputs(tmp_path, pair, 0.0)
-    params = {"loads": [300], "n_roll": 8, "cycles": 1, "contact_near": 1.5, "contact_order": 2}
+    params = {"loads": [300], "n_roll": 8, "cycles": 1, "contact_near": 1.5}
     rc = main(["spur-ltca", "--params", json.dumps(params), "--geometry", str(tmp_path / "geometry.nc"),
                "--compliance", str(tmp_path / "compliance.nc"), "--out", str(tmp_path / "meshing.nc")])
     err = capsys.readouterr().err
@@ -258,7 +258,7 @@ def test_cutoff_does_not_change_the_answer(pair):
     must add them back, giving the same θ and forces as a generous cut-off."""
     grids = grids_of(pair, 15, 4)
     contact = flank_influence(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E,
-                              pair.gear.nu, order=2, near=1.5)
+                              pair.gear.nu, near=1.5)
     cp = beam_compliance(grids["pinion"], pair.pinion.rf)
     cg = beam_compliance(grids["gear"], pair.gear.rf)
     torque = 300e3 * pair.gear.b * pair.gear.r
@@ -296,7 +296,7 @@ def test_tangent_stiffness_is_the_local_derivative(pair):
     T(1 ± 1e-4), at loads a decade apart (where a difference across the loads would not be)."""
     grids = grids_of(pair, 17, 4)
     contact = flank_influence(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E,
-                              pair.gear.nu, order=3, near=1.5)
+                              pair.gear.nu, near=1.5)
     model = spur_model(pair, grids, beam_compliance(grids["pinion"], pair.pinion.rf),
                        beam_compliance(grids["gear"], pair.gear.rf), contact)
     torques = 200e3 * pair.gear.b * pair.gear.r * np.array([0.02, 0.2, 2.0])

@@ -201,7 +201,7 @@ def truck_ltca():
     n = gp.u.size * gp.v.size
     rigid = [MemberCompliance(np.array([0]), np.zeros((1, n, n)), g.u, g.v) for g in (gp, gg)]
     E, nu = 206e9, 0.3
-    model = HypoidLTCAModel(geo, *rigid, flank_influence(gp, E, nu, E, nu, order=4, near=1.5),
+    model = HypoidLTCAModel(geo, *rigid, flank_influence(gp, E, nu, E, nu, near=1.5),
                             n_pairs=5, phi2_ref=0.0, cutoff=3e-5)
     return case, pair, d, model
 

@@ -69,15 +69,9 @@ properties:
     description: >
       half-space (Boussinesq) entries between cells whose centres are closer than this many
       times the larger side of the two cells (physical distance, skewed grids included) are
-      averaged over the receiving cell with contact_order² Gauss points; farther entries use the
+      averaged exactly over the receiving cell (closed form); farther entries use the
       cell-centre value, within about (side/distance)²/12 of the average (< 1 % at 3; below
       1.5 touching diagonal neighbours would take the centre value) (1)
-  contact_order:
-    type: integer
-    minimum: 1
-    maximum: 16
-    default: 6
-    description: Gauss-Legendre points per direction of the receiving-cell average (1)
   reference_pinion_speed:
     type: number
     exclusiveMinimum: 0

@@ -20,15 +20,27 @@ displacements, so the combined compliance factor is
     K = (1 − ν1²)/(π E1) + (1 − ν2²)/(π E2)    (m²/N),
 
 and the influence coefficient of a cell of total force 1 N is C_ij = K · I_ij / (dx_j dy_j) (m/N).
+
+The mean of I over a second rectangle (the displacement a uniform load on one cell causes,
+averaged over another cell with parallel sides) is closed-form as well: integrating G twice,
+
+    H(X, Y) = ½ X Y G(X, Y) − R³/6,   ∂²H/∂X∂Y = G,
+
+and the mean is a sum of H over the 16 combinations of the two rectangles' corner offsets,
+divided by the receiving area (:func:`patch_mean_integral`; the derivation is elementary, the
+tests check it against nested adaptive quadrature).
+
 Hertz's point-contact solution (Johnson §4.2, eqs. 4.22–4.23) checks the discretisation in the
 tests.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 
 def compliance_factor(E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0) -> float:
@@ -66,20 +78,84 @@ def rectangle_integral(x, y, xc, yc, dx, dy) -> np.ndarray:
     return _primitive(x2, y2) - _primitive(x1, y2) - _primitive(x2, y1) + _primitive(x1, y1)
 
 
+def _second_primitive(X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+    """H(X, Y) = ½ X Y G(X, Y) − (X² + Y²)^{3/2}/6, the mixed second antiderivative of G."""
+    return 0.5 * X * Y * _primitive(X, Y) - np.hypot(X, Y) ** 3 / 6.0
 
-def patch_mean_integral(x, y, dx, dy, xs, ys, dxs, dys, order: int) -> np.ndarray:
+
+def patch_mean_integral(x, y, dx, dy, xs, ys, dxs, dys) -> np.ndarray:
     """Mean over the receiving rectangle (centre x, y; sides dx, dy) of :func:`rectangle_integral`
-    of the source rectangle (xs, ys; dxs, dys), by ``order`` × ``order`` Gauss–Legendre points.
+    of the source rectangle (xs, ys; dxs, dys), sides parallel, exact (m):
 
-    Used for patch-averaged (load and read-out over the same cells) half-space influence numbers.
+        (1/(dx dy)) Σ ± H(xs − x ± dxs/2 ± dx/2, ys − y ± dys/2 ± dy/2),
+
+    the sign the product of the four ± (H of the module docstring). Arguments broadcast. The
+    16 terms cancel to the result: keep it to centres within a few sides (relative round-off
+    about ε (distance/side)⁴).
     """
-    g, w = np.polynomial.legendre.leggauss(order)
-    acc = np.zeros(np.broadcast(x, xs).shape)
-    for ga, wa in zip(g, w):
-        for gb, wb in zip(g, w):
-            acc += 0.25 * wa * wb * rectangle_integral(x + 0.5 * ga * dx, y + 0.5 * gb * dy,
-                                                       xs, ys, dxs, dys)
-    return acc
+    X = np.asarray(xs, float) - np.asarray(x, float)
+    Y = np.asarray(ys, float) - np.asarray(y, float)
+    acc = 0.0
+    for sx in (-0.5, 0.5):
+        for tx in (-0.5, 0.5):
+            U = X + sx * dxs + tx * dx
+            for sy in (-0.5, 0.5):
+                for ty in (-0.5, 0.5):
+                    acc = acc + (16.0 * sx * tx * sy * ty) * _second_primitive(U, Y + sy * dys + ty * dy)
+    return acc / (np.asarray(dx, float) * np.asarray(dy, float))
+
+
+@njit(cache=True, inline="always")
+def _primitive_at(X: float, Y: float) -> float:
+    """Scalar :func:`_primitive`."""
+    g = 0.0
+    if X != 0.0:
+        g += X * math.asinh(Y / abs(X))
+    if Y != 0.0:
+        g += Y * math.asinh(X / abs(Y))
+    return g
+
+
+@njit(cache=True, inline="always")
+def _rectangle_at(X: float, Y: float, dx: float, dy: float) -> float:
+    """Scalar :func:`rectangle_integral` at the origin of the rectangle centred at (X, Y)."""
+    x1, x2 = X - 0.5 * dx, X + 0.5 * dx
+    y1, y2 = Y - 0.5 * dy, Y + 0.5 * dy
+    return _primitive_at(x2, y2) - _primitive_at(x1, y2) - _primitive_at(x2, y1) + _primitive_at(x1, y1)
+
+
+@njit(cache=True, inline="always")
+def _patch_mean_at(X: float, Y: float, dxr: float, dyr: float, dxs: float, dys: float) -> float:
+    """Scalar :func:`patch_mean_integral`, receiving rectangle at the origin."""
+    acc = 0.0
+    for sx in (-0.5, 0.5):
+        for tx in (-0.5, 0.5):
+            U = X + sx * dxs + tx * dxr
+            for sy in (-0.5, 0.5):
+                for ty in (-0.5, 0.5):
+                    V = Y + sy * dys + ty * dyr
+                    R = math.sqrt(U * U + V * V)
+                    acc += (16.0 * sx * tx * sy * ty) * (0.5 * U * V * _primitive_at(U, V) - R * R * R / 6.0)
+    return acc / (dxr * dyr)
+
+
+@njit(cache=True)
+def _patch_rows_kernel(X, Y, dx_rows, dy_rows, dx, dy, near):
+    """Entry (i, j): the mean of source rectangle j's integral over receiving rectangle i for
+    centres closer than ``near`` times the larger side of the two, its value at the centre of i
+    otherwise."""
+    m, n = X.shape
+    out = np.empty((m, n))
+    for i in range(m):
+        size_i = max(dx_rows[i], dy_rows[i])
+        for j in range(n):
+            xs, ys = X[i, j], Y[i, j]
+            if math.sqrt(xs * xs + ys * ys) < near * max(size_i, max(dx[j], dy[j])):
+                out[i, j] = _patch_mean_at(xs, ys, dx_rows[i], dy_rows[i], dx[j], dy[j])
+            else:
+                out[i, j] = _rectangle_at(xs, ys, dx[j], dy[j])
+    return out
+
 
 def influence_matrix(xi, yi, xj, yj, dx, dy, E1: float, nu1: float, E2: float = np.inf,
                      nu2: float = 0.0) -> np.ndarray:
@@ -102,38 +178,33 @@ def influence_matrix(xi, yi, xj, yj, dx, dy, E1: float, nu1: float, E2: float = 
     return k * integral / (dx * dy)[None, :]
 
 
-#: Gauss–Legendre order per direction used to average the displacement over a receiving patch.
-PATCH_GAUSS_ORDER = 8
-
-
 def patch_matrix(xc, yc, dx, dy, E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0,
-                 order: int = PATCH_GAUSS_ORDER, near: float = 3.0) -> np.ndarray:
+                 near: float = 3.0) -> np.ndarray:
     """Patch-to-patch half-space compliance (m/N) of rectangles in one plane with parallel sides
     (centres ``xc, yc``, sides ``dx, dy``, all (n,)): :func:`patch_matrix_offsets` of the centre
     offsets X_ij = xc_j − xc_i, Y_ij = yc_j − yc_i."""
     xc, yc = np.asarray(xc, float).ravel(), np.asarray(yc, float).ravel()
     return patch_matrix_offsets(xc[None, :] - xc[:, None], yc[None, :] - yc[:, None], dx, dy, E1, nu1,
-                                E2, nu2, order, near)
+                                E2, nu2, near)
 
 
 def patch_matrix_offsets(X, Y, dx, dy, E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0,
-                         order: int = PATCH_GAUSS_ORDER, near: float = 3.0) -> np.ndarray:
+                         near: float = 3.0) -> np.ndarray:
     """Patch-to-patch half-space compliance (m/N), symmetric.
 
     Entry (i, j) is the normal displacement averaged over rectangle i due to a uniform pressure
     of total force 1 N over rectangle j; ``X[i, j], Y[i, j]`` (n, n) is the centre of rectangle j
     relative to that of rectangle i in i's tangent frame, ``dx, dy`` (n,) the sides (rectangles
     with parallel sides). By Betti's reciprocal theorem the exact matrix is symmetric. For pairs
-    whose centres are closer than ``near`` times the largest side of the two, the average over
-    rectangle i is integrated with an ``order``×``order`` Gauss–Legendre rule of the closed-form
-    displacement (continuous, so the rule converges); farther pairs take the displacement at the
-    centre of rectangle i, whose relative difference from the average is about
+    whose centres are closer than ``near`` times the largest side of the two, the entry is the
+    exact average over rectangle i (:func:`patch_mean_integral`); farther pairs take the
+    displacement at the centre of rectangle i, whose relative difference from the average is about
     (side/distance)²/24 for square cells and up to twice that along the long side of a narrow
     one (measured: ≤ 0.5 % square, ≤ 1 % at aspect 10, near = 3; a window in sides per
     direction would take the centre value of a long narrow cell from a neighbour a few widths
     away). ``near`` below √2 lets touching diagonal neighbours take the centre value. The window
     is in physical distance, so it holds on skewed grids whatever the grid indices of the
-    neighbouring cells. The result is symmetrised.
+    neighbouring cells. The result is symmetrised (the far entries differ from their transposes).
     """
     X, Y = np.asarray(X, float), np.asarray(Y, float)
     n = X.shape[0]
@@ -141,7 +212,7 @@ def patch_matrix_offsets(X, Y, dx, dy, E1: float, nu1: float, E2: float = np.inf
     out = np.empty((n, n))
     for r in range(0, n, _BLOCK):
         out[r:r + _BLOCK] = _patch_rows(X[r:r + _BLOCK], Y[r:r + _BLOCK], dx[r:r + _BLOCK], dy[r:r + _BLOCK],
-                                        dx, dy, order, near)
+                                        dx, dy, near)
     return _scaled_symmetric(out, dx, dy, E1, nu1, E2, nu2)
 
 
@@ -157,15 +228,13 @@ def _sides(dx, dy, n: int):
     return dx, dy
 
 
-def _patch_rows(X, Y, dx_rows, dy_rows, dx, dy, order: int, near: float) -> np.ndarray:
+def _patch_rows(X, Y, dx_rows, dy_rows, dx, dy, near: float) -> np.ndarray:
     """Rows of :func:`patch_matrix_offsets` before the factor K/(dx dy): receiving rectangles
-    (``dx_rows``, ``dy_rows``), every source rectangle (``dx``, ``dy``) at offsets ``X, Y``."""
-    out = rectangle_integral(0.0, 0.0, X, Y, dx[None, :], dy[None, :])
-    size = np.maximum(np.maximum(dx_rows, dy_rows)[:, None], np.maximum(dx, dy)[None, :])
-    rows, cols = np.nonzero(np.hypot(X, Y) < near * size)
-    out[rows, cols] = patch_mean_integral(0.0, 0.0, dx_rows[rows], dy_rows[rows], X[rows, cols],
-                                          Y[rows, cols], dx[cols], dy[cols], order)
-    return out
+    (``dx_rows``, ``dy_rows``), every source rectangle (``dx``, ``dy``) at offsets ``X, Y``
+    (compiled; the same formulas as :func:`rectangle_integral` and :func:`patch_mean_integral`)."""
+    c = np.ascontiguousarray
+    return _patch_rows_kernel(c(X, float), c(Y, float), c(dx_rows, float), c(dy_rows, float), c(dx, float),
+                              c(dy, float), float(near))
 
 
 def _scaled_symmetric(out, dx, dy, E1, nu1, E2, nu2) -> np.ndarray:
@@ -222,7 +291,7 @@ class FlankCells:
         return self.relative(self.position[i], self.e_s[i], self.e_t[i], j)
 
     def influence(self, E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0,
-                  order: int = PATCH_GAUSS_ORDER, near: float = 3.0, block: int = 512) -> np.ndarray:
+                  near: float = 3.0, block: int = 512) -> np.ndarray:
         """Half-space compliance between the cells (N×N, m/N): the patch-to-patch averages of
         :func:`patch_matrix_offsets` (cell averages for centres closer than ``near`` times the
         larger side of the two), every other cell at its position projected on the receiving
@@ -234,7 +303,7 @@ class FlankCells:
         every = np.arange(n)
         for r in range(0, n, block):
             X, Y = self.offsets(every[r:r + block, None], every[None, :])
-            out[r:r + block] = _patch_rows(X, Y, dx[r:r + block], dy[r:r + block], dx, dy, order, near)
+            out[r:r + block] = _patch_rows(X, Y, dx[r:r + block], dy[r:r + block], dx, dy, near)
         return _scaled_symmetric(out, dx, dy, E1, nu1, E2, nu2)
 
 
@@ -250,10 +319,10 @@ def flank_cells(grid) -> FlankCells:
 
 
 def flank_influence(grid, E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0,
-                    order: int = PATCH_GAUSS_ORDER, near: float = 3.0) -> np.ndarray:
+                    near: float = 3.0) -> np.ndarray:
     """Half-space compliance between the cells of one flank grid (N×N, m/N, N = nu·nv):
     :meth:`FlankCells.influence` of :func:`flank_cells` (node order = C order of the (nu, nv)
     grid). With both moduli this is the local contact compliance of a contacting pair (the LTCA's
     contact matrix); with E2 = inf, that of one member alone.
     """
-    return flank_cells(grid).influence(E1, nu1, E2, nu2, order, near)
+    return flank_cells(grid).influence(E1, nu1, E2, nu2, near)

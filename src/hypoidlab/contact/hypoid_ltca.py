@@ -58,7 +58,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .boussinesq import flank_cells, rectangle_integral
+from .boussinesq import flank_cells, patch_mean_integral, rectangle_integral
 from .ltca import (
     BeyondFlankError,
     LTCAModel,
@@ -227,8 +227,7 @@ def half_space_factor(model: LTCAModel, cells=None) -> float:
     return float(2.0 * model.contact[i, j] / (Iij + Iji))
 
 
-def load_centre_displacements(model: LTCAModel, pos, res, order: int = 6, K: float | None = None,
-                              cells=None):
+def load_centre_displacements(model: LTCAModel, pos, res, K: float | None = None, cells=None):
     """Elastic approach of both members at the load centre of every loaded pair (arrays (n_pairs,)).
 
     The paper's CED (Wang et al. 2024, eqs. 7–10) is the displacement of the meshing point that
@@ -242,7 +241,7 @@ def load_centre_displacements(model: LTCAModel, pos, res, order: int = 6, K: flo
       gear bulk FE influence numbers interpolated bilinearly at the parameters of c_a on each flank
       (tooth offsets as in the engine), plus the half-space (Boussinesq) displacement of the pair's
       own loaded cells averaged over a cell-sized patch centred at c_a (the read-out the engine's
-      collocation uses, Johnson 1985 §3.2);
+      collocation uses, Johnson 1985 §3.2, exact mean :func:`patch_mean_integral`);
     * h_a = (a_2 × (c_a − o_2))·n_a, and the unloaded separation s_a along n_a between the two
       flank splines at c_a (geometry, from the rigid TCA position).
 
@@ -262,9 +261,6 @@ def load_centre_displacements(model: LTCAModel, pos, res, order: int = 6, K: flo
     cells = flank_cells(geo.pinion) if cells is None else cells  # geometry only: callers pass it once
     if K is None:
         K = half_space_factor(model, cells)
-    g1, w1 = np.polynomial.legendre.leggauss(order)
-    gx, gy = (a.ravel() for a in np.meshgrid(g1, g1, indexing="ij"))
-    gw = 0.25 * np.outer(w1, w1).ravel()
     pin = geo.pinion
     out = {k: np.full(npair, np.nan) for k in ("F", "w", "h", "s", "gap")}
     a2, o2 = geo.gear_place.axis, geo.gear_place.centre
@@ -303,10 +299,8 @@ def load_centre_displacements(model: LTCAModel, pos, res, order: int = 6, K: flo
         wc, hc = float(ww[0] @ cells.width[iw[0]]), float(ww[0] @ cells.height[iw[0]])
         src = na[sel]
         X, Y = cells.relative(origin, e_s, e_t, src)
-        # order² Gauss points of the box at once (the quadrature of patch_mean_integral)
-        I = rectangle_integral((0.5 * gx * wc)[:, None], (0.5 * gy * hc)[:, None], X[None], Y[None],
-                               cells.width[src][None], cells.height[src][None])
-        w += float(K * (gw @ I / (cells.width[src] * cells.height[src])) @ p[sel])
+        I = patch_mean_integral(0.0, 0.0, wc, hc, X, Y, cells.width[src], cells.height[src])
+        w += float(K * (I / (cells.width[src] * cells.height[src])) @ p[sel])
         h = float(np.cross(a2, c - o2) @ nA)
         s_un = float(tg[0] - tp[0])
         out["F"][A], out["w"][A], out["h"][A], out["s"][A] = FA, w, h, s_un
@@ -317,16 +311,15 @@ def load_centre_displacements(model: LTCAModel, pos, res, order: int = 6, K: flo
 def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: int,
                     boundary: FlankBoundary = FlankBoundary(), phi_centre: float | None = None,
                     single_pair: bool = False, kkt_tol: float = 1e-8, cycles: int = 1,
-                    progress: Callable[[int, str], None] | None = None,
-                    readout_order: int = 6) -> HypoidLTCAResult:
+                    progress: Callable[[int, str], None] | None = None) -> HypoidLTCAResult:
     """LTCA over one mesh cycle of ``n_roll`` positions at every gear torque (N m).
 
     Runs :func:`hypoidlab.contact.ltca.roll_loop` and then, per (load, position): checks the
     torque balance (≤ 1e-9 relative, also enforced by the solver) and complementarity
     (``kkt_tol``), edge contact, contact beyond truncated grid edges (``boundary``), and that no
     untracked pair could touch; computes the CED from the displacements at the pairs' load
-    centres (:func:`load_centre_displacements`, half-space read-out with ``readout_order``² Gauss
-    points), the patch-averaged node CED and the pressures. Raises :class:`HypoidLTCAError`
+    centres (:func:`load_centre_displacements`, half-space read-out averaged exactly over a
+    cell-sized box), the patch-averaged node CED and the pressures. Raises :class:`HypoidLTCAError`
     naming the load and the position. ``timing`` of the result: wall and CPU seconds of the
     geometry (rigid TCA, cells, compliance and untracked-pair check of every position, once for
     all loads) and of the solves of each load (load distribution and its post-processing)."""
@@ -406,7 +399,7 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
             ced_node[il, j] = float(p @ w) / fmag
             ced_peak[il, j] = res.lambda_gear * float(np.max((w / h)[loaded]))
             sigma[il, j] = float(p @ s) / (T * sol.theta)
-            _, wA, hA, sA, gA = load_centre_displacements(model, pos, res, readout_order, K, cells)
+            _, wA, hA, sA, gA = load_centre_displacements(model, pos, res, K, cells)
             c_w[il, j], c_s[il, j], c_g[il, j] = wA, sA, gA
             TA = np.bincount(pa, weights=p * h, minlength=npair)  # pair torques
             ok = np.isfinite(wA)

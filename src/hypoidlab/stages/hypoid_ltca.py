@@ -121,7 +121,7 @@ def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
     # compliance stays on the grid's nodes and is interpolated bilinearly at the cells
     cells = FlankSurface(gp).resample(params["contact_refinement"])
     geo = PairGeometry(cells, gg, pp, pg)
-    contact = flank_influence(cells, E, nu, E, nu, order=params["contact_order"], near=params["contact_near"])
+    contact = flank_influence(cells, E, nu, E, nu, near=params["contact_near"])
     model = HypoidLTCAModel(geo, cp, cg, contact, n_pairs=params["n_pairs"], phi2_ref=0.0,
                             cutoff=params["separation_cutoff"])
     fe = {"pinion_fe_dof": int(vp.attrs.get("dof", 0)), "gear_fe_dof": int(vg.attrs.get("dof", 0))}
@@ -303,7 +303,7 @@ def run(args):
     try:
         res = run_hypoid_ltca(model, np.sort(loads), params["n_roll"], boundary,
                               single_pair=params["single_pair"], kkt_tol=params["kkt_tolerance"],
-                              progress=prog, readout_order=params["contact_order"])
+                              progress=prog)
     except HypoidLTCAError as exc:
         raise ArtefactError(str(exc)) from exc
     ds = meshing_dataset(res, model, pair, blank, surfaces, params, fe)

@@ -59,7 +59,7 @@ def build_model(geometry_ds, compliance_ds, params):
     pin_place, gear_place, phi2_ref = spur_placements(pair.a_w, pair.pinion.z, pair.gear.z)
     geo = PairGeometry(grids["pinion"], grids["gear"], pin_place, gear_place)
     contact = flank_influence(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E, pair.gear.nu,
-                              order=params["contact_order"], near=params["contact_near"])
+                              near=params["contact_near"])
     model = LTCAModel(geo, cp, cg, contact, n_pairs=params["n_pairs"], phi2_ref=phi2_ref,
                       cutoff=params["separation_cutoff"], subsamples=tuple(params["cell_samples"]))
     return model, pair
