@@ -1,6 +1,8 @@
 """Spur LTCA performance, side by side with the naive approach, on one core.
 
-Times (1) the bulk FE compliance of both members (hypoidlab.contact.fe), (2) one LTCA load case
+Times (1) the bulk FE compliance of both members (hypoidlab.contact.fe; its parts per member in
+``compliance_parts_s``: mesh, assembly, factorisation, solve, loads_and_readout,
+full_gear_correction, halfspace, total), (2) one LTCA load case
 over ``--positions`` roll positions with the production engine (geometry and compliance blocks
 cached per position, warm-started active-set QP), and (3) the naive peer on the same positions:
 a fresh rigid contact per position, the compliance re-assembled for every solve, and the QP
@@ -61,7 +63,7 @@ def main():
     fe_p = validate(part("spur_fe", args.quick), "spur_fe")
     lt_p = validate(part("spur_ltca", args.quick), "spur_ltca")
     pair = load_case(ROOT / "config" / "cases" / "spur_verification.yaml")
-    grids, comp, dof = {}, {}, 0
+    grids, comp, dof, parts = {}, {}, 0, {}
     t0, c0 = time.perf_counter(), time.process_time()
     from hypoidlab.stages.spur_compliance import member_compliance
 
@@ -73,6 +75,7 @@ def main():
         bc = member_compliance(mem, outline, grids[tag], fe_p)
         comp[tag] = MemberCompliance(np.asarray(bc.offsets), bc.matrix, grids[tag].u, grids[tag].v)
         dof = max(dof, int(bc.dof))
+        parts[tag] = {k: round(float(v), 3) for k, v in bc.timing.items()}
     compliance_s, compliance_cpu = time.perf_counter() - t0, time.process_time() - c0
     print(f"compliance: {compliance_s:.1f} s ({dof} DOF per member)", file=sys.stderr)
 
@@ -135,7 +138,7 @@ def main():
         "compliance_cpu_s": round(compliance_cpu, 3), "ltca_cpu_s": round(ltca_cpu, 3),
         "naive_ltca_cpu_s": round(naive_cpu, 3), "speedup_cpu": round(naive_cpu / ltca_cpu, 2),
         "naive_theta_rel_diff": float(f"{worst:.3e}"), "naive_unconverged": int(unconverged),
-        "peak_rss_mb": round(peak, 1),
+        "peak_rss_mb": round(peak, 1), "compliance_parts_s": parts,
         "n_cells": int(res.n_cells.max()), "n_cells_mean": float(res.n_cells.mean()),
         "n_pairs": int(lt_p["n_pairs"]), "fe_dof": dof, "positions": args.positions,
         "grid": list(grids["pinion"].shape), "quick": bool(args.quick),
