@@ -65,8 +65,6 @@ def test_patch_mean_integral_closed_form_matches_nested_quadrature(case):
     ref = integrate.dblquad(lambda y, x: float(bq.rectangle_integral(x, y, X, Y, dxs, dys)),
                             -dx / 2, dx / 2, -dy / 2, dy / 2, epsabs=1e-13, epsrel=1e-12)[0] / (dx * dy)
     assert exact == pytest.approx(ref, rel=1e-11)
-    # the compiled scalar form is the same formula
-    assert bq._patch_mean_at(X, Y, dx, dy, dxs, dys) == pytest.approx(exact, rel=1e-12)
     # the unit square's self term: 4 [ln(1 + √2) − (√2 − 1)/3] (the known closed form)
     if case[:4] == (0.0, 0.0, 1.0, 1.0):
         assert exact == pytest.approx(4 * (np.log(1 + np.sqrt(2)) - (np.sqrt(2) - 1) / 3), rel=1e-14)

@@ -40,7 +40,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from numba import njit, vectorize
 
 
 def compliance_factor(E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0) -> float:
@@ -78,33 +78,6 @@ def rectangle_integral(x, y, xc, yc, dx, dy) -> np.ndarray:
     return _primitive(x2, y2) - _primitive(x1, y2) - _primitive(x2, y1) + _primitive(x1, y1)
 
 
-def _second_primitive(X: np.ndarray, Y: np.ndarray) -> np.ndarray:
-    """H(X, Y) = ½ X Y G(X, Y) − (X² + Y²)^{3/2}/6, the mixed second antiderivative of G."""
-    return 0.5 * X * Y * _primitive(X, Y) - np.hypot(X, Y) ** 3 / 6.0
-
-
-def patch_mean_integral(x, y, dx, dy, xs, ys, dxs, dys) -> np.ndarray:
-    """Mean over the receiving rectangle (centre x, y; sides dx, dy) of :func:`rectangle_integral`
-    of the source rectangle (xs, ys; dxs, dys), sides parallel, exact (m):
-
-        (1/(dx dy)) Σ ± H(xs − x ± dxs/2 ± dx/2, ys − y ± dys/2 ± dy/2),
-
-    the sign the product of the four ± (H of the module docstring). Arguments broadcast. The
-    16 terms cancel to the result: keep it to centres within a few sides (relative round-off
-    about ε (distance/side)⁴).
-    """
-    X = np.asarray(xs, float) - np.asarray(x, float)
-    Y = np.asarray(ys, float) - np.asarray(y, float)
-    acc = 0.0
-    for sx in (-0.5, 0.5):
-        for tx in (-0.5, 0.5):
-            U = X + sx * dxs + tx * dx
-            for sy in (-0.5, 0.5):
-                for ty in (-0.5, 0.5):
-                    acc = acc + (16.0 * sx * tx * sy * ty) * _second_primitive(U, Y + sy * dys + ty * dy)
-    return acc / (np.asarray(dx, float) * np.asarray(dy, float))
-
-
 @njit(cache=True, inline="always")
 def _primitive_at(X: float, Y: float) -> float:
     """Scalar :func:`_primitive`."""
@@ -126,17 +99,32 @@ def _rectangle_at(X: float, Y: float, dx: float, dy: float) -> float:
 
 @njit(cache=True, inline="always")
 def _patch_mean_at(X: float, Y: float, dxr: float, dyr: float, dxs: float, dys: float) -> float:
-    """Scalar :func:`patch_mean_integral`, receiving rectangle at the origin."""
+    """Mean over the receiving rectangle (at the origin, sides dxr, dyr) of :func:`rectangle_integral`
+    of the source rectangle (centre X, Y; sides dxs, dys), sides parallel, exact (m):
+
+        (1/(dxr dyr)) Σ ± H(X ± dxs/2 ± dxr/2, Y ± dys/2 ± dyr/2),
+
+    H(U, V) = ½ U V G(U, V) − (U² + V²)^{3/2}/6 (module docstring), the sign the product of the
+    four ±. The 16 terms cancel to the result: keep it to centres within a few sides (relative
+    round-off about ε (distance/side)⁴)."""
     acc = 0.0
-    for sx in (-0.5, 0.5):
-        for tx in (-0.5, 0.5):
-            U = X + sx * dxs + tx * dxr
-            for sy in (-0.5, 0.5):
-                for ty in (-0.5, 0.5):
-                    V = Y + sy * dys + ty * dyr
-                    R = math.sqrt(U * U + V * V)
-                    acc += (16.0 * sx * tx * sy * ty) * (0.5 * U * V * _primitive_at(U, V) - R * R * R / 6.0)
+    for sx in (-1.0, 1.0):
+        for tx in (-1.0, 1.0):
+            U = X + 0.5 * (sx * dxs + tx * dxr)
+            for sy in (-1.0, 1.0):
+                for ty in (-1.0, 1.0):
+                    V = Y + 0.5 * (sy * dys + ty * dyr)
+                    H = 0.5 * U * V * _primitive_at(U, V) - math.sqrt(U * U + V * V) ** 3 / 6.0
+                    acc += sx * tx * sy * ty * H
     return acc / (dxr * dyr)
+
+
+@vectorize(["float64(float64, float64, float64, float64, float64, float64, float64, float64)"], cache=True)
+def patch_mean_integral(x, y, dx, dy, xs, ys, dxs, dys):
+    """Mean over the receiving rectangle (centre x, y; sides dx, dy) of :func:`rectangle_integral`
+    of the source rectangle (xs, ys; dxs, dys), exact (:func:`_patch_mean_at`); a ufunc, the
+    arguments broadcast."""
+    return _patch_mean_at(xs - x, ys - y, dx, dy, dxs, dys)
 
 
 @njit(cache=True)
