@@ -62,12 +62,14 @@ def _gauss_patch_mean(dx, dy, X, Y, dxs, dys, order):
 def test_patch_mean_integral_closed_form_matches_nested_quadrature(case):
     X, Y, dx, dy, dxs, dys = case
     exact = bq.patch_mean_integral(0.0, 0.0, dx, dy, X, Y, dxs, dys)
-    ref = integrate.dblquad(lambda y, x: float(bq.rectangle_integral(x, y, X, Y, dxs, dys)),
-                            -dx / 2, dx / 2, -dy / 2, dy / 2, epsabs=1e-13, epsrel=1e-12)[0] / (dx * dy)
-    assert exact == pytest.approx(ref, rel=1e-11)
-    # the unit square's self term: 4 [ln(1 + √2) − (√2 − 1)/3] (the known closed form)
-    if case[:4] == (0.0, 0.0, 1.0, 1.0):
+    if case == (0.0, 0.0, 1.0, 1.0, 1.0, 1.0):
+        # the unit square's self term, 4 [ln(1 + √2) − (√2 − 1)/3] (the known closed form; nested
+        # adaptive quadrature agrees to 7e-16 but takes 15 s)
         assert exact == pytest.approx(4 * (np.log(1 + np.sqrt(2)) - (np.sqrt(2) - 1) / 3), rel=1e-14)
+    else:
+        ref = integrate.dblquad(lambda y, x: float(bq.rectangle_integral(x, y, X, Y, dxs, dys)),
+                                -dx / 2, dx / 2, -dy / 2, dy / 2, epsabs=1e-13, epsrel=1e-12)[0] / (dx * dy)
+        assert exact == pytest.approx(ref, rel=1e-11)
     # a Gauss rule on the receiving cell converges to it, slowly where the source edges cross
     # the receiving cell (measured at 6² points, the rule used before: 4e-4 for the square's
     # self term, 7e-3 overlapping, 10 % for the small source under the long cell)
