@@ -152,6 +152,35 @@ def test_dynamics_notebook_standalone_finds_what_the_workflow_passed(study, monk
     finally:
         stray.unlink()
 
+def test_tca_pattern_ellipses_cut_at_the_flank_boundary(study):
+    """The TCA contact ellipses of the geometry figure are clipped to the gear flank outline
+    (the separation is computed on the flanks' extension; the tooth ends at the outline)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.patches import Ellipse
+
+    from hypoidlab.io import read_artefact
+    from hypoidlab.plotting import hypoid as H
+
+    work, _ = study
+    hyp = work / QUICK_RESULTS / "hypoid"
+    tca, surf = read_artefact(hyp / "tca.nc"), read_artefact(hyp / "surfaces.nc")
+    fig = H.pattern(tca, surf)
+    ax = fig.axes[0]
+    ellipses = [p for p in ax.patches if isinstance(p, Ellipse)]
+    assert ellipses and len(ellipses) == int(np.sum(np.isfinite(tca["drive_ellipse_major"].values)
+                                       & np.isfinite(tca["drive_gear_L"].values)))
+    outline = next(ln for ln in ax.get_lines() if ln.get_label() == "flank boundary")
+    L, h = outline.get_xdata(), outline.get_ydata()
+    for e in ellipses:
+        clip = e.get_clip_path()
+        assert clip is not None
+        verts = clip.get_fully_transformed_path().vertices
+        np.testing.assert_allclose(ax.transData.inverted().transform(verts)[:L.size],
+                                   np.column_stack([L, h]), rtol=1e-9, atol=1e-9)
+
+
 def test_second_run_does_nothing(study):
     work, _ = study
     t0 = time.perf_counter()
