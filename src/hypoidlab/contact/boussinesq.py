@@ -57,30 +57,9 @@ def compliance_factor(E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.
     return float(k)
 
 
-def _primitive(X: np.ndarray, Y: np.ndarray) -> np.ndarray:
-    """G(X, Y) = X asinh(Y/|X|) + Y asinh(X/|Y|), zero terms where X = 0 or Y = 0."""
-    ax, ay = np.abs(X), np.abs(Y)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        g1 = np.where(ax > 0, X * np.arcsinh(Y / np.where(ax > 0, ax, 1.0)), 0.0)
-        g2 = np.where(ay > 0, Y * np.arcsinh(X / np.where(ay > 0, ay, 1.0)), 0.0)
-    return g1 + g2
-
-
-def rectangle_integral(x, y, xc, yc, dx, dy) -> np.ndarray:
-    """∬ over the rectangle (centre xc, yc; sides dx, dy) of 1/|r − r'| dA' at points (x, y) (m).
-
-    Arguments broadcast against each other.
-    """
-    x, y, xc, yc, dx, dy = np.broadcast_arrays(*(np.asarray(a, dtype=float)
-                                                 for a in (x, y, xc, yc, dx, dy)))
-    x1, x2 = xc - 0.5 * dx - x, xc + 0.5 * dx - x
-    y1, y2 = yc - 0.5 * dy - y, yc + 0.5 * dy - y
-    return _primitive(x2, y2) - _primitive(x1, y2) - _primitive(x2, y1) + _primitive(x1, y1)
-
-
 @njit(cache=True, inline="always")
 def _primitive_at(X: float, Y: float) -> float:
-    """Scalar :func:`_primitive`."""
+    """G(X, Y) = X asinh(Y/|X|) + Y asinh(X/|Y|), zero terms where X = 0 or Y = 0."""
     g = 0.0
     if X != 0.0:
         g += X * math.asinh(Y / abs(X))
@@ -91,10 +70,17 @@ def _primitive_at(X: float, Y: float) -> float:
 
 @njit(cache=True, inline="always")
 def _rectangle_at(X: float, Y: float, dx: float, dy: float) -> float:
-    """Scalar :func:`rectangle_integral` at the origin of the rectangle centred at (X, Y)."""
+    """∬ over the rectangle (centre X, Y; sides dx, dy) of 1/|r'| dA' (m): the corner sum of G."""
     x1, x2 = X - 0.5 * dx, X + 0.5 * dx
     y1, y2 = Y - 0.5 * dy, Y + 0.5 * dy
     return _primitive_at(x2, y2) - _primitive_at(x1, y2) - _primitive_at(x2, y1) + _primitive_at(x1, y1)
+
+
+@vectorize(["float64(float64, float64, float64, float64, float64, float64)"], cache=True)
+def rectangle_integral(x, y, xc, yc, dx, dy):
+    """∬ over the rectangle (centre xc, yc; sides dx, dy) of 1/|r − r'| dA' at points (x, y) (m)
+    (:func:`_rectangle_at`); a ufunc, the arguments broadcast."""
+    return _rectangle_at(xc - x, yc - y, dx, dy)
 
 
 @njit(cache=True, inline="always")
@@ -219,7 +205,7 @@ def _sides(dx, dy, n: int):
 def _patch_rows(X, Y, dx_rows, dy_rows, dx, dy, near: float) -> np.ndarray:
     """Rows of :func:`patch_matrix_offsets` before the factor K/(dx dy): receiving rectangles
     (``dx_rows``, ``dy_rows``), every source rectangle (``dx``, ``dy``) at offsets ``X, Y``
-    (compiled; the same formulas as :func:`rectangle_integral` and :func:`patch_mean_integral`)."""
+    (compiled; the scalars of :func:`rectangle_integral` and :func:`patch_mean_integral`)."""
     c = np.ascontiguousarray
     return _patch_rows_kernel(c(X, float), c(Y, float), c(dx_rows, float), c(dy_rows, float), c(dx, float),
                               c(dy, float), float(near))
