@@ -50,6 +50,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from .separation import MemberPlacement, PairGap, PairGeometry, closure_field
 from .solver import LoadSolution, SolverError, solve_load_distribution
@@ -435,8 +436,27 @@ class LTCAModel:
 
 def _interp2(Cm: np.ndarray, ia, wa, ib, wb) -> np.ndarray:
     """W_a Cm W_bᵀ for bilinear weight rows (4 nodes each)."""
-    rows = np.einsum("ak,akN->aN", wa, Cm[ia])
-    return np.einsum("bk,abk->ab", wb, rows[:, ib])
+    return _interp2_kernel(np.ascontiguousarray(Cm, float), np.ascontiguousarray(ia, np.int64),
+                           np.ascontiguousarray(wa, float), np.ascontiguousarray(ib, np.int64),
+                           np.ascontiguousarray(wb, float))
+
+
+@njit(cache=True)
+def _interp2_kernel(Cm, ia, wa, ib, wb):
+    """Compiled :func:`_interp2`: each entry Σ_k wa_ik Σ_l wb_jl Cm[ia_ik, ib_jl] straight from the
+    four rows of Cm it needs (no (m, 4, N) gather of whole rows)."""
+    out = np.empty((ia.shape[0], ib.shape[0]))
+    for i in range(ia.shape[0]):
+        for j in range(ib.shape[0]):
+            s = 0.0
+            for k in range(ia.shape[1]):
+                row = ia[i, k]
+                acc = 0.0
+                for m in range(ib.shape[1]):
+                    acc += wb[j, m] * Cm[row, ib[j, m]]
+                s += wa[i, k] * acc
+            out[i, j] = s
+    return out
 
 
 # ---------------------------------------------------------------------------------------------
