@@ -335,6 +335,62 @@ def test_compiled_intersection_matches_numpy(spur):
         FlankSurface(gg, backend="fortran")
 
 
+def test_intersection_stops_early_only_for_lines_that_miss(spur):
+    """With ``far`` the kernel and the array version stop lines that provably miss the flank by more
+    than ``far``: every point that ends within ``far`` (interior or near an edge) is the
+    intersection without ``far`` to round-off, and every point that stopped early (its t differs
+    from the converged one) misses by more than ``far``."""
+    from hypoidlab.contact.separation import FlankSurface
+
+    gg = spur[2]
+    rng = np.random.default_rng(5)
+    P0 = gg.position.reshape(-1, 3)
+    spread = float(np.ptp(P0, axis=0).max())
+    n = gg.normal.reshape(-1, 3)
+    P = np.concatenate([P0 + rng.normal(scale=2e-4, size=P0.shape),
+                        P0 + 0.3 * (P0 - P0.mean(0)), P0 + 0.05 * (P0 - P0.mean(0))])
+    n = np.concatenate([n, n, n])
+    far = 0.02 * spread
+    for backend in ("compiled", "numpy"):
+        surf = FlankSurface(gg, backend=backend)
+        ref = surf.intersect(P, n)
+        got = surf.intersect(P, n, far=far)
+        miss_ref = np.linalg.norm(ref[3], axis=1)
+        miss = np.linalg.norm(got[3], axis=1)
+        near = miss_ref <= far
+        assert near.any() and (~near).any()
+        for x, y in zip(got, ref):
+            atol = 1e-12 * max(1.0, float(np.max(np.abs(y))))
+            np.testing.assert_allclose(x[near], y[near], rtol=0, atol=atol)
+        assert np.all(miss[~near] > far)
+        stopped = np.abs(got[0] - ref[0]) > 1e-12
+        assert stopped.any() and not (stopped & near).any()
+
+
+def test_compiled_evaluate_and_interpolation_match_references(spur):
+    """The compiled spline evaluation equals SciPy's NdBSpline, and the compiled bilinear
+    compliance interpolation W_a C W_bᵀ equals the dense matrix product."""
+    from hypoidlab.contact.ltca import _interp2, bilinear_weights
+    from hypoidlab.contact.separation import FlankSurface
+
+    gg = spur[2]
+    fc, fn = FlankSurface(gg), FlankSurface(gg, backend="numpy")
+    rng = np.random.default_rng(7)
+    u = rng.uniform(*fc.u_range, 500)
+    v = rng.uniform(*fc.v_range, 500)
+    u[:2], v[:2] = fc.u_range, fc.v_range  # the corners
+    for x, y in zip(fc.evaluate(u, v), fn.evaluate(u, v)):
+        np.testing.assert_allclose(x, y, rtol=0, atol=1e-12 * float(np.max(np.abs(y))))
+    N = gg.u.size * gg.v.size
+    Cm = rng.random((N, N))
+    ia, wa = bilinear_weights(gg.u, gg.v, u[:40], v[:40])
+    ib, wb = bilinear_weights(gg.u, gg.v, u[40:70], v[40:70])
+    Wa, Wb = np.zeros((40, N)), np.zeros((30, N))
+    np.add.at(Wa, (np.arange(40)[:, None], ia), wa)
+    np.add.at(Wb, (np.arange(30)[:, None], ib), wb)
+    np.testing.assert_allclose(_interp2(Cm, ia, wa, ib, wb), Wa @ Cm @ Wb.T, rtol=1e-13)
+
+
 def test_geometry_backends_agree(spur):
     """Rigid TCA and cell gaps of the compiled kernel equal those of the NumPy reference."""
     m1, m2 = _model(spur), _model(spur)

@@ -225,9 +225,26 @@ def _normal_equations(J, r, A, b):
 
 
 @njit(cache=True)
-def _intersect_kernel(tu, tv, c, k, P, n, u0, v0, ulo, uhi, vlo, vhi, tol_u, tol_v, max_iter):
+def _evaluate_kernel(tu, tv, c, k, u, v):
+    """S, S_u, S_v at the parameter arrays u, v (the compiled :meth:`FlankSurface.evaluate`)."""
+    m = u.size
+    S, Su, Sv = np.empty((m, 3)), np.empty((m, 3)), np.empty((m, 3))
+    work = (np.empty((k + 1, k + 1)), np.empty(k + 1), np.empty(k + 1), np.empty(k + 1), np.empty(k + 1),
+            np.empty(k + 1), np.empty(k + 1))
+    for i in range(m):
+        _surface_point(tu, tv, c, k, u[i], v[i], S[i], Su[i], Sv[i], work)
+    return S, Su, Sv
+
+
+#: largest ratio of successive surface steps at which the boundary iteration counts as contracting:
+#: with steps shrinking by ρ ≤ 2/3 the point still moves by at most 2 × its last step
+_CONTRACTION = 2.0 / 3.0
+
+
+@njit(cache=True)
+def _intersect_kernel(tu, tv, c, k, P, n, u0, v0, ulo, uhi, vlo, vhi, tol_u, tol_v, max_iter, far):
     """Gauss–Newton of :meth:`FlankSurface.intersect`, one point at a time (same iteration, same
-    stopping rule and bound handling as the array version, which is kept as the reference)."""
+    stopping rules and bound handling as the array version, which is kept as the reference)."""
     m = P.shape[0]
     t_out = np.empty(m)
     u_out = np.empty(m)
@@ -243,6 +260,7 @@ def _intersect_kernel(tu, tv, c, k, P, n, u0, v0, ulo, uhi, vlo, vhi, tol_u, tol
     step = np.empty(3)
     work = (np.empty((k + 1, k + 1)), np.empty(k + 1), np.empty(k + 1), np.empty(k + 1), np.empty(k + 1),
             np.empty(k + 1), np.empty(k + 1))
+    S_old = np.empty(3)
     for i in range(m):
         u = min(max(u0[i], ulo), uhi)
         v = min(max(v0[i], vlo), vhi)
@@ -250,6 +268,7 @@ def _intersect_kernel(tu, tv, c, k, P, n, u0, v0, ulo, uhi, vlo, vhi, tol_u, tol
         t = 0.0
         for d in range(3):
             t += (S[d] - P[i, d]) * n[i, d]
+        moved_last = 0.0
         for _ in range(max_iter):
             for d in range(3):
                 r[d] = S[d] - P[i, d] - t * n[i, d]
@@ -283,12 +302,26 @@ def _intersect_kernel(tu, tv, c, k, P, n, u0, v0, ulo, uhi, vlo, vhi, tol_u, tol
             v_new = min(max(v + step[1], vlo), vhi)
             done = abs(u_new - u) <= tol_u and abs(v_new - v) <= tol_v
             u, v = u_new, v_new
+            for d in range(3):
+                S_old[d] = S[d]
             _surface_point(tu, tv, c, k, u, v, S, Su, Sv, work)
             t = 0.0
             for d in range(3):
                 t += (S[d] - P[i, d]) * n[i, d]
             if done:
                 break
+            if u <= ulo or u >= uhi or v <= vlo or v >= vhi:  # on the boundary: provably far?
+                moved = 0.0
+                miss = 0.0
+                for d in range(3):
+                    moved += (S[d] - S_old[d]) ** 2
+                    miss += (S[d] - P[i, d] - t * n[i, d]) ** 2
+                moved, miss = np.sqrt(moved), np.sqrt(miss)
+                if 0.0 < moved <= _CONTRACTION * moved_last and miss - 2.0 * moved > far[i]:
+                    break
+                moved_last = moved
+            else:
+                moved_last = 0.0
         t_out[i] = t
         u_out[i] = u
         v_out[i] = v
@@ -326,9 +359,14 @@ class FlankSurface:
         self.v_range = (float(g.v[0]), float(g.v[-1]))
 
     def evaluate(self, u, v):
-        """Points S, tangents S_u and S_v at parameter arrays ``u``, ``v`` (body frame)."""
-        x = np.column_stack([np.ravel(u), np.ravel(v)])
-        return self._spline(x), self._spline(x, nu=(1, 0)), self._spline(x, nu=(0, 1))
+        """Points S, tangents S_u and S_v at parameter arrays ``u``, ``v`` (body frame), flattened;
+        by the compiled basis or, for the ``numpy`` backend, by SciPy's ``NdBSpline``."""
+        if self.backend == "numpy":
+            x = np.column_stack([np.ravel(u), np.ravel(v)])
+            return self._spline(x), self._spline(x, nu=(1, 0)), self._spline(x, nu=(0, 1))
+        uu = np.ascontiguousarray(np.ravel(u), float)
+        vv = np.ascontiguousarray(np.ravel(v), float)
+        return _evaluate_kernel(self._knots[0], self._knots[1], self._coef, self._degree, uu, vv)
 
     def resample(self, factor: int) -> FlankGrid:
         """The flank grid with every cell split into ``factor`` × ``factor`` (same boundary,
@@ -362,7 +400,7 @@ class FlankSurface:
         iu, iv = np.unravel_index(idx, self.grid.shape)
         return self.grid.u[iu].astype(float), self.grid.v[iv].astype(float)
 
-    def intersect(self, P, n, u0=None, v0=None, max_iter: int = 30, tol: float = 1e-13):
+    def intersect(self, P, n, u0=None, v0=None, max_iter: int = 30, tol: float = 1e-13, far=None):
         """Where the lines P + t n meet the surface (all in this surface's body frame).
 
         Returns (t, u, v, residual) with residual = S(u, v) − P − t n (zero for an interior
@@ -371,22 +409,31 @@ class FlankSurface:
         outward is frozen for that step. The ``compiled`` backend runs the same iteration point by
         point in a numba kernel (spline basis by Cox–de Boor, 3 × 3 solves by elimination); the
         ``numpy`` backend is the array version it is tested against (same results to round-off).
+
+        ``far`` (m, per point or scalar; default: none): a point on the boundary whose line misses
+        the surface by provably more than ``far`` stops iterating — its residual minus twice its
+        last step exceeds ``far`` while the steps contract (ratio ≤ 2/3), so the converged miss
+        would too (the distance to the line is 1-Lipschitz in S). Its (t, u, v, residual) are those
+        of the last iterate, with |residual| > far. Along the boundary the iteration converges only
+        linearly, so this saves most of the work for lines that miss the flank.
         """
         P = np.asarray(P, float)
         n = np.asarray(n, float)
         if u0 is None or v0 is None:
             u0, v0 = self.nearest_parameters(P)
+        far = np.full(P.shape[0], np.inf) if far is None else \
+            np.ascontiguousarray(np.broadcast_to(np.asarray(far, float), P.shape[:1]))
         if self.backend == "numpy":
-            return self._intersect_numpy(P, n, u0, v0, max_iter, tol)
+            return self._intersect_numpy(P, n, u0, v0, max_iter, tol, far)
         (ulo, uhi), (vlo, vhi) = self.u_range, self.v_range
         Pc, nc = np.ascontiguousarray(P.reshape(-1, 3)), np.ascontiguousarray(n.reshape(-1, 3))
         return _intersect_kernel(self._knots[0], self._knots[1], self._coef, self._degree, Pc, nc,
                                  np.ascontiguousarray(np.broadcast_to(np.asarray(u0, float), P.shape[:1])),
                                  np.ascontiguousarray(np.broadcast_to(np.asarray(v0, float), P.shape[:1])),
                                  ulo, uhi, vlo, vhi, (uhi - ulo) * 1e-11 + tol, (vhi - vlo) * 1e-11 + tol,
-                                 int(max_iter))
+                                 int(max_iter), far)
 
-    def _intersect_numpy(self, P, n, u0, v0, max_iter: int = 30, tol: float = 1e-13):
+    def _intersect_numpy(self, P, n, u0, v0, max_iter: int, tol: float, far: np.ndarray):
         """Array (NumPy) version of :meth:`intersect`: all points iterate together."""
         u = np.clip(np.asarray(u0, float).copy(), *self.u_range)
         v = np.clip(np.asarray(v0, float).copy(), *self.v_range)
@@ -396,6 +443,7 @@ class FlankSurface:
         tol_u = (uhi - ulo) * 1e-11 + tol
         tol_v = (vhi - vlo) * 1e-11 + tol
         live = np.arange(P.shape[0])  # points still iterating
+        moved_last = np.zeros(P.shape[0])
         for _ in range(max_iter):
             if live.size == 0:
                 break
@@ -424,10 +472,17 @@ class FlankSurface:
             done = (np.abs(u_new - ul) <= tol_u) & (np.abs(v_new - vl) <= tol_v)
             u[live], v[live] = u_new, v_new
             Sn, Sun, Svn = self.evaluate(u_new, v_new)
+            moved = np.linalg.norm(Sn - Sl, axis=-1)
             S[live], Su[live], Sv[live] = Sn, Sun, Svn
             # t is the projection of S − P on n at the current parameters (exact for edges too)
             t[live] = np.einsum("ij,ij->i", Sn - Pl, nl)
-            live = live[~done]
+            # on the boundary and provably missing by more than far (see intersect)
+            bound = (u_new <= ulo) | (u_new >= uhi) | (v_new <= vlo) | (v_new >= vhi)
+            miss = np.linalg.norm(Sn - Pl - t[live][:, None] * nl, axis=-1)
+            quit_ = ~done & bound & (moved > 0) & (moved <= _CONTRACTION * moved_last[live]) \
+                & (miss - 2.0 * moved > far[live])
+            moved_last[live] = np.where(bound, moved, 0.0)
+            live = live[~(done | quit_)]
         residual = S - P - t[:, None] * n
         return t, u, v, residual
 
@@ -471,6 +526,11 @@ class PairGeometry:
         self.e_v = (ev / np.linalg.norm(ev, axis=-1, keepdims=True)).reshape(-1, 3)
         self.half_du = 0.5 * _spacing(pinion.position, 0).reshape(-1)
         self.half_dv = 0.5 * _spacing(pinion.position, 1).reshape(-1)
+        # the largest tangential offset |res| at which a node's normal line can still count as an
+        # edge contact, |res·e_u| ≤ half_du and |res·e_v| ≤ half_dv: the corner of that
+        # parallelogram lies at most (half_du + half_dv)/sin γ from the node (γ between e_u, e_v)
+        sin_g = np.linalg.norm(np.cross(self.e_u, self.e_v), axis=-1)
+        self._far = 1.01 * (self.half_du + self.half_dv) / sin_g
         self.pin_surface = FlankSurface(pinion)
         _, Su, Sv = self.pin_surface.evaluate(pinion.u[[0]], pinion.v[[0]])
         self._pin_sign = float(np.sign(np.cross(Su, Sv)[0] @ pinion.normal[0, 0]))
@@ -521,7 +581,7 @@ class PairGeometry:
         u0, v0 = self._guess.get(key, (None, None))
         if u0 is not None:
             u0, v0 = u0[sel], v0[sel]
-        t, u, v, res = self.surface.intersect(Pg, ng, u0, v0)
+        t, u, v, res = self.surface.intersect(Pg, ng, u0, v0, far=self._far[sel])
         if nodes is None:  # copies: the PairGap handed out keeps its own u, v
             self._guess[key] = (u.copy(), v.copy())
         elif key in self._guess:
@@ -601,7 +661,7 @@ class PairGeometry:
         ng = self.gear_place.to_body(n, phi2, gap.gear_tooth, vector=True)
         u0 = np.repeat(gap.u_gear[nodes], mu * mv)
         v0 = np.repeat(gap.v_gear[nodes], mu * mv)
-        t, ug, vg, res = self.surface.intersect(Pg, ng, u0, v0)
+        t, ug, vg, res = self.surface.intersect(Pg, ng, u0, v0, far=np.repeat(self._far[nodes], mu * mv))
         dres = np.linalg.norm(res, axis=-1)
         tol = 1e-9 * np.repeat(self.half_du[nodes] + self.half_dv[nodes], mu * mv)
         ok = dres <= tol
@@ -643,7 +703,8 @@ class PairGeometry:
         sel = best + rows * (mu * mv)
         t1, ug1, vg1, res1 = self.surface.intersect(self.gear_place.to_body(P1, phi2, gap.gear_tooth),
                                                     self.gear_place.to_body(n1, phi2, gap.gear_tooth,
-                                                                            vector=True), ug[sel], vg[sel])
+                                                                            vector=True), ug[sel], vg[sel],
+                                                    far=self._far[nodes])
         d1 = np.linalg.norm(res1, axis=-1)
         better = (d1 <= dres[sel] + tol[sel]) & (t1 <= smin)
         # keep the best sample where the vertex is not better (edges, non-convex gaps)
