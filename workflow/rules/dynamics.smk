@@ -8,7 +8,8 @@
 # same_run_as_order = n (an input function on the fourier checkpoint).
 # Each sweep runs for the loads of config dynamics.sweeps.<sweep>.loads (default: the dynamics
 # loads; the regime map: the lowest).
-from hypoidlab.dynamics.plan import check_dynamics_config, dynamics_loads, meshing_source, sweep_loads
+from hypoidlab.dynamics.plan import (check_dynamics_config, dynamics_loads, meshing_source, sweep_config_keys,
+                                     sweep_loads)
 from hypoidlab.plotting.names import (DYNAMICS_SWEEPS, LOAD_PATTERN, ORDER_PATTERN, dynamics_artefact_name,
                                       dynamics_chunk_name, dynamics_figure_names)
 
@@ -23,15 +24,12 @@ except ConfigError as exc:
 DYN_LOADS = dynamics_loads(config)
 DYN_SWEEPS = DYN["sweeps"]
 DYN_CODE = src("dynamics/model.py", "dynamics/integrator.py", "dynamics/sweep.py", "dynamics/sweep_grid.py",
-               "dynamics/__init__.py", "meshing.py", "stages/dynamics_sweep.py")
-
-
-ZETA_SWEEPS = stage_keys("dynamics_sweep", "ZETA_SWEEPS")
+               "dynamics/__init__.py", "dynamics/plan.py", "meshing.py", "stages/dynamics_sweep.py")
 
 
 def dyn_sweep_keys(sweep):
-    """The dynamics keys a chunk of ``sweep`` reads (hypoidlab.stages.dynamics_sweep.sweep_config_keys)."""
-    return [k for k in stage_keys("dynamics_sweep") if not (k == "zeta" and sweep in ZETA_SWEEPS)]
+    """The dynamics keys a chunk of ``sweep`` reads (as the stage: hypoidlab.dynamics.plan)."""
+    return list(sweep_config_keys(stage_keys("dynamics_sweep"), sweep))
 
 
 def dyn_orders(sweep):

@@ -12,6 +12,16 @@ from ..config import ConfigError
 from ..plotting.names import load_label
 from .sweep_grid import check_sweeps
 
+#: sweeps whose every point sets the damping ratio: they do not read the nominal ``zeta``, so
+#: changing it reruns neither their chunks nor their gathers
+ZETA_SWEEPS = ("damping", "regime")
+
+
+def sweep_config_keys(keys, sweep: str) -> tuple[str, ...]:
+    """Of the dynamics keys ``keys`` a sweep stage reads, those a chunk of ``sweep`` depends on
+    (all but ``zeta`` for the sweeps in :data:`ZETA_SWEEPS`); the stage and its rule use both."""
+    return tuple(k for k in keys if not (k == "zeta" and sweep in ZETA_SWEEPS))
+
 
 def meshing_source(config: Mapping) -> str:
     """The meshing artefact the dynamics runs on: config ``fourier.meshing`` (hypoid | spur)."""

@@ -24,6 +24,7 @@ from ..dynamics.model import (
     nondimensionalise,
     series_orders,
 )
+from ..dynamics.plan import ZETA_SWEEPS, sweep_config_keys
 from ..dynamics.sweep_grid import chunk_bounds, sweep_values
 from ..io import read_artefact, variable, write_artefact
 from ..meshing import KIND, validate_meshing
@@ -40,9 +41,6 @@ PARAMETER = {
 #: integration settings and, of ``sweeps``, the sweep being run
 CONFIG_KEYS = ("backlash", "length_scale", "zeta", "te_excitation", "phase", "members", "bearings",
                "transient", "sampled", "initial_offset", "integrator", "sweeps")
-#: sweeps whose every point sets the damping ratio: they do not read the nominal ``zeta``, so
-#: changing it reruns neither their chunks nor their gathers
-ZETA_SWEEPS = ("damping", "regime")
 REFERENCES = ("Wang et al. (2024) Adv. Mech. Eng. doi:10.1177/16878132241261471 (8-DOF hypoid model); "
               "Kahraman & Singh (1990) J. Sound Vib. 142:49-75 (backlash oscillator); Dormand & Prince "
               "(1980) J. Comput. Appl. Math. 6:19-26; Hairer, Norsett & Wanner (1993) Solving ODE I; "
@@ -157,13 +155,8 @@ def chunk_dataset(res: dict, dims_lead: tuple[str, ...], coords: dict, attrs: di
     return ds
 
 
-def sweep_config_keys(sweep: str) -> tuple[str, ...]:
-    """The keys of the ``dynamics`` section that a chunk of ``sweep`` reads (the rule passes the same)."""
-    return tuple(k for k in CONFIG_KEYS if not (k == "zeta" and sweep in ZETA_SWEEPS))
-
-
 def run(args):
-    params = stage_params(args, "dynamics", sweep_config_keys(args.sweep))
+    params = stage_params(args, "dynamics", sweep_config_keys(CONFIG_KEYS, args.sweep))
     params["sweeps"] = {args.sweep: params["sweeps"][args.sweep]}
     order = parse_order(args.order)
     spec = params["sweeps"][args.sweep]
