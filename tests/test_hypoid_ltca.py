@@ -169,6 +169,8 @@ def test_pressure_pattern_and_edges(base):
     # unmodified spur teeth carry load right to the face ends: toe and heel edge contact
     i_toe, i_heel = EDGES.index("pinion_toe"), EDGES.index("pinion_heel")
     assert np.all(res.edge_force[:, :, i_toe] > 0) and np.all(res.edge_force[:, :, i_heel] > 0)
+    # a gear point exactly where the node's normal line meets the gear flank (finite gap)
+    np.testing.assert_array_equal(np.isfinite(res.gear_point_body).all(axis=-1), np.isfinite(res.gap))
     pl = projected_plane(res.gear_point_body)
     loaded = res.contact_force[-1] > 0
     z = pl[..., 0][loaded]

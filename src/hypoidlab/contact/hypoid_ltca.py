@@ -145,7 +145,7 @@ class HypoidLTCAResult:
     edge_force: np.ndarray  # (load, roll, edge) N
     contact_force: np.ndarray  # (load, roll, pair, nu, nv) N, pinion nodes
     contact_pressure: np.ndarray  # (load, roll, pair, nu, nv) Pa
-    gear_point_body: np.ndarray  # (roll, pair, nu, nv, 3) m, gear body frame of the met point
+    gear_point_body: np.ndarray  # (roll, pair, nu, nv, 3) m, gear body frame of the met point (NaN: none)
     gap: np.ndarray  # (roll, pair, nu, nv) m, unloaded separation (inf: cannot touch)
     untracked_closure: np.ndarray  # (roll,) rad, smallest closure of the untracked neighbours
     pinion_teeth: np.ndarray  # (roll, pair) body tooth numbers
@@ -374,8 +374,8 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
                 f"{npair} tracked pairs could touch (closure {closure_out[j]:.3e} rad <= approach "
                 f"{theta_max[j]:.3e} rad); increase n_pairs")
         for a, g in enumerate(pos.gaps):
-            S, _, _ = surf.evaluate(g.u_gear, g.v_gear)
-            gear_pt[j, a] = S.reshape(*shp, 3)
+            S, _, _ = surf.evaluate(g.u_gear, g.v_gear)  # NaN where the normal line misses the flank
+            gear_pt[j, a] = np.where(np.isfinite(g.s)[:, None], S, np.nan).reshape(*shp, 3)
             gap_arr[j, a] = g.s.reshape(shp)
             q = closure_field(g.s, g.h)
             if np.isfinite(q).any():  # the gear rotation that closes this pair alone: its own unloaded TE

@@ -198,7 +198,8 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
         "cell_area": (("pinion_u", "pinion_v"), model.geo.pinion.area, "m2",
                       "tributary area of each pinion node"),
         "gear_plane": (("roll", "pair", "pinion_u", "pinion_v", "plane"), plane, "m",
-                       "gear point met by each pinion node on the gear's projected tooth plane (L, h)"),
+                       "gear point met by each pinion node on the gear's projected tooth plane (L, h) "
+                       "(NaN where its normal line misses the gear flank, as unloaded_gap)"),
         "unloaded_gap": (("roll", "pair", "pinion_u", "pinion_v"), gap, "m",
                          "unloaded separation along the pinion normal at the rigid position: the "
                          "smallest over the cell for cells near the contact, the node's elsewhere "
