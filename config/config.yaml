@@ -89,8 +89,9 @@ hypoid:
       full_ring: false
   geometry:
     # LTCA contact grids, 41 x 61 nodes (profile x face): the grid-convergence study in
-    # docs/ltca_hypoid.md (21 x 31 ... 61 x 91) shows a cell-size error of the mean TVMS against the
-    # extrapolation to zero cell size: at 2000 N m +11 % on 21 x 31, +4.6 % here (+20 % at 30 N m)
+    # docs/ltca_hypoid.md (benchmarks/ltca_hypoid_grid.py, 21 x 31 ... 61 x 91) shows a cell-size
+    # error of the mean TVMS against the extrapolation to zero cell size: at 2000 N m +17 % on
+    # 21 x 31, +11 % here (+33 % at 30 N m); hypoid.ltca.contact_refinement: 2 halves it
     gear_grid:
       nu: 41
       nv: 61
