@@ -287,8 +287,9 @@ def test_truck_light_load_contact_at_mean_point_without_edge_contact(truck_ltca)
     # the roll position at the mean point (φ1 = 0): contact centre within 2 mm of M (gear plane)
     j = int(np.argmin(np.abs(res.roll.roll)))
     f = res.contact_force[0, j]
-    pts = T.projected_coordinates(pair.gear, res.gear_point_body[j])
-    centre = (f[..., None] * pts).sum(axis=(0, 1, 2)) / f.sum()
+    loaded = f > 0  # nodes whose normal line misses the gear flank have no gear point (NaN)
+    pts = T.projected_coordinates(pair.gear, res.gear_point_body[j][loaded])
+    centre = (f[loaded][:, None] * pts).sum(axis=0) / f[loaded].sum()
     rb, _ = d["gear"].work_point(np.array(d["gear"].meta["s_P"]), np.array(d["gear"].meta["theta_P"]))
     assert np.linalg.norm(centre - T.projected_coordinates(pair.gear, rb)) < 2e-3
 
