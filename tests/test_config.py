@@ -87,3 +87,15 @@ def test_malformed_yaml_named(tmp_path):
     f.write_text("module: [3.0\nteeth: 5\n")
     with pytest.raises(ConfigError, match=r"case.yaml: not valid YAML"):
         parse_params(f"@{f}")
+
+
+def test_contact_refinement_one_factor_or_two():
+    """hypoid.ltca.contact_refinement: an integer or [profile, face], each 1 … 4 (real schema)."""
+    base = {"loads": [100.0]}
+    for ok in (1, 2, [2, 1], [1, 4]):
+        assert validate(dict(base, contact_refinement=ok), "hypoid_ltca")["contact_refinement"] == ok
+    for bad in (0, 5, [0, 1], [1, 2, 3], [2]):
+        with pytest.raises(ConfigError, match="contact_refinement"):
+            validate(dict(base, contact_refinement=bad), "hypoid_ltca")
+    with pytest.raises(ConfigError, match=r"integer >= 1 <= 4; or array of 2 integer >= 1 <= 4"):
+        validate(dict(base, contact_refinement=[0, 1]), "hypoid_ltca")

@@ -495,8 +495,17 @@ def test_refined_contact_cells_lie_on_the_flank():
     assert np.all(np.einsum("ijk,ijk->ij", fine.normal, exact.normal) > 0.9999)
     assert fine.area.sum() == pytest.approx(exact.area.sum(), rel=1e-8)
     np.testing.assert_allclose(fine.kappa1, exact.kappa1, rtol=0, atol=0.01 * np.abs(exact.kappa1).max())
-    with pytest.raises(ValueError, match="factor must be >= 1"):
-        surf.resample(0)
+    # one direction only: the profile (u) split in two, the face nodes kept
+    half = surf.resample((2, 1))
+    np.testing.assert_allclose(half.u, exact.u, rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(half.v, coarse.v)
+    np.testing.assert_allclose(half.position, fine.position[:, ::2], rtol=0, atol=1e-12 * scale)
+    # the tributary areas are polygonal: the face direction keeps the coarse chords
+    assert half.area.sum() == pytest.approx(exact.area.sum(), rel=1e-4)
+    assert surf.resample((1, 1)) is coarse
+    for bad in (0, (0, 2), (1, 2, 3)):
+        with pytest.raises(ValueError, match="factor must be an integer >= 1 or two"):
+            surf.resample(bad)
 
 
 def test_refined_contact_cells_on_the_fe_grid(spur, base):

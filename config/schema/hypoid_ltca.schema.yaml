@@ -36,11 +36,11 @@ properties:
     default: 0.00003
     description: cells with a larger unloaded separation start outside the contact problem; they are re-admitted when they would penetrate, so it only sizes the problem (m)
   contact_refinement:
-    type: integer
-    minimum: 1
-    maximum: 4
+    oneOf:
+      - {type: integer, minimum: 1, maximum: 4}
+      - {type: array, items: {type: integer, minimum: 1, maximum: 4}, minItems: 2, maxItems: 2}
     default: 1
-    description: contact cells per pinion grid cell and direction; the cells are resampled from the flank spline, the bulk FE compliance (on the grid nodes) is interpolated at them, the half-space part is computed on them, so the contact patch resolution is decoupled from the FE load points (1)
+    description: contact cells per pinion grid cell and direction, or [across the profile (u), along the face (v)]; the cells are resampled from the flank spline, the bulk FE compliance (on the grid nodes) is interpolated at them, the half-space part is computed on them, so the contact patch resolution is decoupled from the FE load points (1)
   contact_near:
     type: number
     minimum: 1.5

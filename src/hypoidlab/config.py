@@ -77,6 +77,19 @@ def _range(s: Mapping) -> list[str]:
     return rng
 
 
+def _alternative(alt: Mapping) -> str:
+    """One alternative of an anyOf/oneOf: its type and range, for an array its length and items."""
+    words = [str(alt.get("type", "")), *_range(alt)]
+    if alt.get("type") == "array":
+        lo, hi = alt.get("minItems"), alt.get("maxItems")
+        if lo is not None and lo == hi:
+            words.append(f"of {lo}")
+        items = alt.get("items")
+        if isinstance(items, Mapping):
+            words.append(" ".join([str(items.get("type", "")), *_range(items)]).strip())
+    return " ".join(w for w in words if w)
+
+
 def _describe(error: jsonschema.ValidationError, where: str) -> str:
     key = ".".join(str(p) for p in error.absolute_path) or "(top level)"
     s = error.schema if isinstance(error.schema, dict) else {}
@@ -86,8 +99,7 @@ def _describe(error: jsonschema.ValidationError, where: str) -> str:
     sep = ", "
     if error.validator in ("anyOf", "oneOf"):  # each alternative with its type and range
         sep = "; or "
-        rng += [" ".join([str(alt.get("type", "")), *_range(alt)]).strip()
-                for alt in s.get(error.validator, []) if isinstance(alt, Mapping)]
+        rng += [_alternative(alt) for alt in s.get(error.validator, []) if isinstance(alt, Mapping)]
     allowed = f" (allowed: {sep.join(rng)})" if rng else ""
     return f"{where}: key '{key}': {error.message}{allowed}"
 

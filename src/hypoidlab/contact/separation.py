@@ -368,23 +368,26 @@ class FlankSurface:
         vv = np.ascontiguousarray(np.ravel(v), float)
         return _evaluate_kernel(self._knots[0], self._knots[1], self._coef, self._degree, uu, vv)
 
-    def resample(self, factor: int) -> FlankGrid:
-        """The flank grid with every cell split into ``factor`` × ``factor`` (same boundary,
-        parameters linear between the old nodes): points from the spline, unit normals
-        ±S_u × S_v oriented as the grid's, tributary areas and principal curvatures on the new
-        nodes. ``factor`` = 1 returns the grid itself."""
-        factor = int(factor)
-        if factor < 1:
-            raise ValueError(f"FlankSurface.resample: factor must be >= 1, got {factor}")
+    def resample(self, factor) -> FlankGrid:
+        """The flank grid with every cell split into ``factor`` × ``factor`` (an integer), or into
+        f_u × f_v for ``factor`` = (f_u, f_v) (u the first grid direction), with the same
+        boundary and parameters linear between the old nodes: points from the spline, unit
+        normals ±S_u × S_v oriented as the grid's, tributary areas and principal curvatures on
+        the new nodes. A factor of 1 (in both directions) returns the grid itself."""
+        pair = (factor, factor) if np.ndim(factor) == 0 else tuple(np.ravel(factor))
+        if np.ndim(factor) > 1 or len(pair) != 2 or min(int(f) for f in pair) < 1:
+            raise ValueError(f"FlankSurface.resample: factor must be an integer >= 1 or two of them, "
+                             f"got {factor!r}")
+        fu, fv = int(pair[0]), int(pair[1])
         g = self.grid
-        if factor == 1:
+        if fu == fv == 1:
             return g
 
-        def split(x):
-            t = np.linspace(0.0, 1.0, factor + 1)[:-1]
+        def split(x, f):
+            t = np.linspace(0.0, 1.0, f + 1)[:-1]
             return np.concatenate([(x[:-1, None] + t[None] * np.diff(x)[:, None]).ravel(), x[-1:]])
 
-        u, v = split(np.asarray(g.u, float)), split(np.asarray(g.v, float))
+        u, v = split(np.asarray(g.u, float), fu), split(np.asarray(g.v, float), fv)
         U, V = np.meshgrid(u, v, indexing="ij")
         S, Su, Sv = self.evaluate(U, V)
         n = np.cross(Su, Sv)

@@ -117,8 +117,9 @@ def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
     pp, pg = placement_of(surfaces_ds, "pinion", side, z1), placement_of(surfaces_ds, "gear", side, z2)
     cp, vp = member_compliance(comp_p, "pinion", gp)
     cg, vg = member_compliance(comp_g, "gear", gg)
-    # contact cells: the pinion grid, each cell split contact_refinement² times; the bulk FE
-    # compliance stays on the grid's nodes and is interpolated bilinearly at the cells
+    # contact cells: the pinion grid, each cell split f × f (or f_u × f_v) times by
+    # contact_refinement; the bulk FE compliance stays on the grid's nodes and is interpolated
+    # bilinearly at the cells
     cells = FlankSurface(gp).resample(params["contact_refinement"])
     geo = PairGeometry(cells, gg, pp, pg)
     contact = flank_influence(cells, E, nu, E, nu, near=params["contact_near"])
@@ -244,9 +245,10 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
     gv = surfaces_ds[f"gear_{side}_v"]
     pu, pv = surfaces_ds[f"pinion_{side}_u"], surfaces_ds[f"pinion_{side}_v"]
     cells = model.geo.pinion  # the contact cells: the pinion grid, refined by contact_refinement
-    factor = round((cells.u.size - 1) / max(model.cp.u.size - 1, 1))
-    pu = (cells.u, dict(pu.attrs, contact_refinement=factor))
-    pv = (cells.v, dict(pv.attrs, contact_refinement=factor))
+    f_u = round((cells.u.size - 1) / max(model.cp.u.size - 1, 1))
+    f_v = round((cells.v.size - 1) / max(model.cp.v.size - 1, 1))
+    pu = (cells.u, dict(pu.attrs, contact_refinement=f_u))
+    pv = (cells.v, dict(pv.attrs, contact_refinement=f_v))
     ds = ds.assign_coords(
         pair=("pair", np.arange(rr.pair_force.shape[-1]), {"units": "1", "long_name": "tracked tooth pair"}),
         edge=("edge", np.array(EDGES), {"units": "1", "long_name": "flank edge"}),
