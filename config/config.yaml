@@ -190,11 +190,12 @@ dynamics:
     backlash:
       # where the paper's transition to chaos with growing backlash is: light load, omega_h in the
       # middle of the 30 N m chaotic band of the regime map at zeta = 0.06 (omega_h 1.26-1.34 at
-      # zeta 0.056, 1.28-1.33 at 0.064; docs/dynamics.md); 500 N m for contrast
+      # zeta 0.056, 1.28-1.33 at 0.064; docs/dynamics.md); 500 N m for contrast; up to 80 um so
+      # that the nominal backlash (72 um) lies in the sweep, at the former 0.25 um spacing
       range:
         start: 0.0
-        stop: 5.0e-05
-        points: 200
+        stop: 8.0e-05
+        points: 320
       omega_h: 1.3
       chunks: 2
       orders: [selected]
