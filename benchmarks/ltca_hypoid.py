@@ -14,7 +14,8 @@ build time of each member (``hypoid-compliance`` stage in a subprocess), then th
 * for all loads of the config (the stage's work): geometry once, the solve time of each load,
   the total;
 * the peer: the same one load case with the gap-field geometry on the array (NumPy) version of
-  the line-surface intersection (``FlankSurface(backend="numpy")``, the implementation before
+  the line-surface intersection (``FlankSurface(backend="numpy")``: the same iteration and
+  stopping rules for all points at once, SciPy's spline evaluation; the implementation before
   the compiled kernel), with the largest relative differences of tvms, lte and emf between the
   two (round-off);
 
