@@ -277,6 +277,37 @@ def test_windowed_rigid_contact_equals_whole_flank_newton(truck_ltca):
         geo.forget_warm_start()
 
 
+def test_early_stop_leaves_the_hypoid_cell_gaps_unchanged(truck_ltca):
+    """On the face-milled flanks (where most normal lines miss the gear flank and end on its
+    boundary) the pair gaps and refined cell gaps of the LTCA — rigid position, separations, edge
+    and beyond-edge gaps, contact points — are those of the full iteration (``far`` = inf)."""
+    _, _, _, model = truck_ltca
+    geo = model.geo
+    far = geo._far
+    phis = (-0.4 * model.pitch, 0.0, 0.3 * model.pitch)
+    runs = []
+    try:
+        for f in (far, np.full_like(far, np.inf)):
+            geo._far = f
+            geo.forget_warm_start()
+            model._phi2_last = None
+            runs.append([model.position(phi1, 0.0) for phi1 in phis])
+    finally:
+        geo._far = far
+        geo.forget_warm_start()
+    for p1, p2 in zip(*runs):
+        assert abs(p1.phi2 - p2.phi2) <= 1e-13
+        np.testing.assert_array_equal(p1.node, p2.node)
+        for g1, g2 in zip(p1.gaps, p2.gaps):
+            np.testing.assert_array_equal(np.isfinite(g1.s), np.isfinite(g2.s))
+            np.testing.assert_array_equal(g1.edge, g2.edge)
+            np.testing.assert_array_equal(np.isfinite(g1.beyond), np.isfinite(g2.beyond))
+            fin, fb = np.isfinite(g1.s), np.isfinite(g1.beyond)
+            np.testing.assert_allclose(g1.s[fin], g2.s[fin], rtol=0, atol=1e-12)
+            np.testing.assert_allclose(g1.point[fin], g2.point[fin], rtol=0, atol=1e-12)
+            np.testing.assert_allclose(g1.beyond[fb], g2.beyond[fb], rtol=0, atol=1e-12)
+
+
 def test_truck_light_load_contact_at_mean_point_without_edge_contact(truck_ltca):
     from hypoidlab.contact.hypoid_ltca import EDGES, run_hypoid_ltca
 
