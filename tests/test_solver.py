@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize
 
+from hypoidlab.contact import solver
 from hypoidlab.contact.solver import SolverError, solve_load_distribution
 
 
@@ -29,10 +30,10 @@ def check_kkt(C, s, h, T, sol, tol=1e-9):
 
 
 @pytest.mark.parametrize("n,seed", [(1, 0), (3, 1), (10, 2), (40, 3), (150, 4)])
-@pytest.mark.parametrize("add_many", [False, True])
-def test_kkt_and_torque_balance(n, seed, add_many):
+@pytest.mark.parametrize("add_many,pivoting", [(False, False), (True, False), (True, True)])
+def test_kkt_and_torque_balance(n, seed, add_many, pivoting):
     C, s, h, T = random_problem(n, seed, s_scale=0.2)
-    sol = solve_load_distribution(C, s, h, T, add_many=add_many)
+    sol = solve_load_distribution(C, s, h, T, add_many=add_many, pivoting=pivoting)
     check_kkt(C, s, h, T, sol)
     assert sol.torque_residual <= 1e-9 and sol.kkt_residual <= 1e-9
 
@@ -166,3 +167,52 @@ def test_dp_dtheta_against_a_torque_difference():
     fd = (b.p - a.p) / (b.theta - a.theta)
     np.testing.assert_allclose(a.dp_dtheta, fd, rtol=0, atol=1e-6 * np.abs(fd).max())
     assert a.angular_stiffness == pytest.approx((b.theta - a.theta) ** -1 * (T * 1e-6), rel=1e-6)
+
+
+def contact_band(x0, n_u=40, n_v=20):
+    """A contact-like problem: cells on a grid, an exponential-kernel compliance and a parabolic
+    separation whose valley (the contact line, inclined) lies at x = x0 + 0.3 y."""
+    x, y = np.meshgrid(np.linspace(-1, 1, n_u), np.linspace(-1, 1, n_v), indexing="ij")
+    P = np.column_stack([x.ravel(), y.ravel()])
+    C = np.exp(-np.linalg.norm(P[:, None] - P[None], axis=-1) / 0.3) + 0.5 * np.eye(P.shape[0])
+    s = 4.0 * (P[:, 0] - x0 - 0.3 * P[:, 1]) ** 2 + 0.2 * P[:, 1] ** 2
+    return C, s, 1.0 + 0.1 * P[:, 1]
+
+
+@pytest.mark.parametrize("T", [5.0, 50.0])
+def test_pivoting_start_same_solution_fewer_faces(T):
+    """The contact line moves between two roll positions; warm-started from the first position's
+    loaded cells, block principal pivoting reaches the active-set method's solution (to
+    rounding) with far fewer face solves."""
+    C, s, h = contact_band(0.0)
+    prev = solve_load_distribution(C, s, h, T, pivoting=False)
+    C, s2, h = contact_band(0.2)
+    ref = solve_load_distribution(C, s2, h, T, active=prev.active, pivoting=False)
+    piv = solve_load_distribution(C, s2, h, T, active=prev.active, pivoting=True)
+    check_kkt(C, s2, h, T, piv)
+    np.testing.assert_allclose(piv.p, ref.p, rtol=0, atol=1e-12 * ref.p.max())
+    assert piv.theta == pytest.approx(ref.theta, rel=1e-12)
+    assert np.array_equal(piv.active, ref.active)
+    assert ref.iterations > 40 and piv.iterations <= 10
+
+
+def test_pivoting_that_stops_early_is_finished_by_the_active_set_method(monkeypatch):
+    """Pivoting cut short after one face (as after a stall): the active-set method completes it
+    from that start to the same solution."""
+    C, s, h = contact_band(0.1)
+    T = 20.0
+    ref = solve_load_distribution(C, s, h, T, pivoting=False)
+    full = solver._principal_pivoting
+    calls = []
+
+    def one_round(*args, **kw):
+        out = full(*args, **dict(kw, max_rounds=1))
+        calls.append(out)
+        return out
+
+    monkeypatch.setattr(solver, "_principal_pivoting", one_round)
+    sol = solve_load_distribution(C, s, h, T)
+    assert len(calls) == 1 and calls[0][1] == 1
+    assert calls[0][0].size != int(ref.active.sum())  # one face is not yet the solution
+    check_kkt(C, s, h, T, sol)
+    np.testing.assert_allclose(sol.p, ref.p, rtol=0, atol=1e-12 * ref.p.max())

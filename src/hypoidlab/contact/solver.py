@@ -27,8 +27,17 @@ most negative ones, see ``add_many``); otherwise a step toward
 q is taken up to the first force that reaches zero (that cell leaves F). Every iterate is
 feasible (p ≥ 0, hᵀp = T), the objective decreases strictly, so the method terminates in a
 finite number of steps for SPD C. The final p, θ are recomputed from the final free set, so
-torque balance holds to rounding. A warm start from the free set of a neighbouring roll position
-usually finishes in a few iterations.
+torque balance holds to rounding.
+
+Start: block principal pivoting (Júdice & Pires, "A block principal pivoting algorithm for
+large-scale strictly monotone linear complementarity problems", Comput. Oper. Res. 21 (1994)
+587–596; Kim & Park, SIAM J. Sci. Comput. 33 (2011) 3261–3281 for the rule used here). From the
+warm-start free set (that of a neighbouring roll position), every infeasible index changes side
+at once: cells of F with q < 0 leave, cells outside with g < 0 join; the face is solved again.
+While the number of infeasible indices falls this usually reaches the solution in 2–4 faces,
+where the active-set method moves a few cells per factorisation. Pivoting alone need not
+terminate, so after a few rounds without progress (or a singular face) the active-set method
+above takes over from the best free set found; it gives the same unique minimiser either way.
 
 The tangent stiffness at the final free set follows from the same factor: with F fixed,
 T(θ) = (h_Fᵀ a) θ − h_Fᵀ b, so dT/dθ = h_Fᵀ C_FF⁻¹ h_F (N m/rad).
@@ -54,7 +63,7 @@ class LoadSolution:
     theta: float  # rad, rigid approach as a gear angle
     gap: np.ndarray  # (n,) m, loaded gap g = C p + s − h θ (0 on loaded cells)
     active: np.ndarray  # (n,) bool, cells of the final free set (p > 0)
-    iterations: int
+    iterations: int  # faces solved: pivoting rounds + active-set iterations
     angular_stiffness: float  # N m/rad, dT/dθ at the final free set, h_Fᵀ C_FF⁻¹ h_F
     dp_dtheta: np.ndarray  # (n,) N/rad, dp/dθ at the final free set: C_FF⁻¹ h_F on it, 0 elsewhere
     torque_residual: float  # |hᵀp − T| / T
@@ -97,9 +106,48 @@ def _subproblem(C, s, h, torque, free, label):
     return idx, theta * a - b, theta, ha, a
 
 
+def _violation_scale(C, p, s, h, theta) -> float:
+    """Gap scale max(|θ| max h, max |s|, max |Cp|) (m) of the stopping test g < −rtol·scale."""
+    return max(abs(theta) * float(np.max(h)), float(np.max(np.abs(s))), float(np.max(np.abs(C @ p))))
+
+
+def _principal_pivoting(face, C, s, h, free, rtol, stall: int = 3, max_rounds: int = 30):
+    """Free set after block principal pivoting from ``free`` (module docstring), and the number
+    of faces solved (``face``: free set → :func:`_subproblem`). Stops at the solution, after
+    ``stall`` rounds in a row that do not lower the number of infeasible indices, after
+    ``max_rounds``, or at a singular face; returns the loaded cells (q > 0) of the face with the
+    fewest infeasible indices, a start for the active-set method, which then verifies or
+    finishes it."""
+    best, best_count, stalled, rounds = None, np.inf, 0, 0
+    while rounds < max_rounds:
+        rounds += 1
+        try:
+            idx, q, theta, _, _ = face(free)
+        except SolverError:
+            break
+        p = np.zeros(s.size)
+        p[idx] = np.maximum(q, 0.0)
+        g = C[:, idx] @ q + s - h * theta
+        leave = idx[q < 0]
+        join = np.flatnonzero(~free & (g < -rtol * _violation_scale(C, p, s, h, theta)))
+        count = leave.size + join.size
+        if count < best_count:
+            best, best_count, stalled = idx[q > 0], count, 0
+        else:
+            stalled += 1
+        if count == 0 or stalled >= stall:
+            break
+        free = free.copy()
+        free[leave] = False
+        free[join] = True
+        if not free.any():
+            break
+    return best, rounds
+
+
 def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float = 1e-11,
                             max_iter: int | None = None, label: str = "",
-                            add_many: bool = True) -> LoadSolution:
+                            add_many: bool = True, pivoting: bool = True) -> LoadSolution:
     """Solve min ½pᵀCp + sᵀp s.t. p ≥ 0, hᵀp = T (see module docstring).
 
     ``C`` (n, n) m/N symmetric positive definite (symmetrised ½(C + Cᵀ) here), ``s`` (n,) m,
@@ -109,7 +157,8 @@ def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float 
     (e.g. the roll position) is named in errors. ``add_many``: free half of the violated cells
     (the most violated) per iteration instead of one; each face minimiser visited still has a
     strictly lower objective, so termination is kept and far fewer factorisations are needed
-    from a cold start. Raises :class:`SolverError` on bad input,
+    from a cold start. ``pivoting``: start with block principal pivoting (module docstring); the
+    active-set method alone when False (the same solution). Raises :class:`SolverError` on bad input,
     a non-positive-definite block, or no convergence within ``max_iter`` (default 20 n + 100).
     """
     label = label or "load distribution"
@@ -119,12 +168,30 @@ def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float 
 
     # feasible start: the warm-start face's minimiser clipped to p ≥ 0 and scaled to hᵀp = T,
     # else the single cell with the smallest rigid closure s/h carrying all the torque
+    memo = {}
+
+    def face(free):  # the last face is solved again by the warm start and the loop: reuse it
+        key = free.tobytes()
+        if key not in memo:
+            memo.clear()
+            memo[key] = _subproblem(C, s, h, torque, free, label)
+        return memo[key]
+
     p = np.zeros(n)
-    if active is not None:
+    pivots = 0
+    if active is not None or pivoting:
         free = np.zeros(n, bool)
-        free[np.asarray(active)] = True
+        if active is not None:
+            free[np.asarray(active)] = True
+        if not free.any():
+            free[int(np.argmin(s / h))] = True
+        if pivoting:
+            start, pivots = _principal_pivoting(face, C, s, h, free, rtol)
+            if start is not None and start.size:
+                free[:] = False
+                free[start] = True
         if free.any():
-            idx, q, _, _, _ = _subproblem(C, s, h, torque, free, label)
+            idx, q, _, _, _ = face(free)
             q = np.maximum(q, 0.0)
             ht = float(h[idx] @ q)
             if ht > 0:
@@ -142,7 +209,7 @@ def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float 
             raise SolverError(f"{label}: active-set method did not converge in {max_iter} iterations "
                               f"({int(free.sum())} loaded cells of {n})")
         try:
-            idx, q, theta, ha, dq = _subproblem(C, s, h, torque, free, label)
+            idx, q, theta, ha, dq = face(free)
         except SolverError:
             if added.size <= 1:
                 raise
@@ -159,7 +226,7 @@ def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float 
             p[idx] = q
             free[idx[q <= 0]] = False
             g = C @ p + s - h * theta
-            scale = max(abs(theta) * float(np.max(h)), float(np.max(np.abs(s))), float(np.max(np.abs(C @ p))))
+            scale = _violation_scale(C, p, s, h, theta)
             g_out = np.where(free, np.inf, g)
             viol = g_out < -rtol * scale
             if not viol.any():
@@ -197,5 +264,5 @@ def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float 
         raise SolverError(f"{label}: torque balance violated after convergence (relative {torque_res:.2e})")
     dp = np.zeros(n)
     dp[idx] = dq
-    return LoadSolution(p=p, theta=float(theta), gap=g, active=p > 0, iterations=iterations,
+    return LoadSolution(p=p, theta=float(theta), gap=g, active=p > 0, iterations=iterations + pivots,
                         angular_stiffness=ha, dp_dtheta=dp, torque_residual=torque_res, kkt_residual=kkt)
