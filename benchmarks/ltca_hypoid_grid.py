@@ -1,6 +1,6 @@
 """Grid convergence of the hypoid LTCA: the whole chain rebuilt with the workflow for several contact grids.
 
-    python benchmarks/ltca_hypoid_grid.py [--grids 21x31,31x45,41x61,61x91] [--refine 2] \
+    python benchmarks/ltca_hypoid_grid.py [--grids 21x31,31x45,41x61,61x91] [--refine 2,1] \
         [--loads 30,100,500,1000,2000,4000,6000] [--workdir DIR] [--cores 2]
 
 For every case the script writes a configuration file, ``config/config.yaml`` with these keys
@@ -8,7 +8,8 @@ replaced:
 
 * ``hypoid.geometry.pinion_grid`` and ``hypoid.geometry.gear_grid``: ``{nu, nv}`` of the case
   (both members alike);
-* ``hypoid.ltca.contact_refinement``: 1, or ``--refine`` for the extra case;
+* ``hypoid.ltca.contact_refinement``: 1, or ``--refine`` for the extra case (``f`` or
+  ``f_profile,f_face``; default the study's own setting);
 * ``hypoid.ltca.loads``: ``--loads`` plus the loads other config checks of the workflow require
   to be LTCA loads (with the hypoid meshing source: ``dynamics.loads.hypoid`` and the explicit
   load lists of ``dynamics.sweeps.<sweep>.loads``); loads added this way are listed in the
@@ -25,9 +26,10 @@ LTCA (rule ``hypoid_ltca``) of that case, and times it. The Snakemake output of 
 ``DIR/<case>/snakemake_run.log``.
 
 Cases: every grid of ``--grids`` (``nu x nv``, nodes profile x face, contact refinement 1) and,
-unless ``--refine 0``, the study grid of ``config/config.yaml`` with
-``contact_refinement = --refine`` (cells (nu - 1) f + 1 by (nv - 1) f + 1; this case builds its
-own surfaces and FE compliance, identical in content to those of the plain study-grid case).
+unless ``--refine`` is 1 or 0, the study grid of ``config/config.yaml`` with
+``contact_refinement = --refine`` (cells (nu - 1) f_profile + 1 by (nv - 1) f_face + 1; this case
+builds its own surfaces and FE compliance, identical in content to those of the plain
+study-grid case). The case with the base configuration's grid and refinement is marked (study).
 
 From each meshing artefact, per load: the mean over the roll positions of the secant TVMS
 ``tvms`` (MN/m), the contact ratio ``contact_ratio``, and the CED cross-check against each
@@ -69,8 +71,28 @@ def parse_grid(text: str) -> tuple[int, int]:
     return nu, nv
 
 
-def case_name(nu: int, nv: int, refine: int) -> str:
-    return f"grid{nu}x{nv}" + (f"_refine{refine}" if refine > 1 else "")
+def parse_refine(value) -> tuple[int, int]:
+    """(f_profile, f_face) from 2, "2", [2, 1] or "2,1" (the forms of contact_refinement)."""
+    if isinstance(value, (list, tuple)):
+        parts = [int(x) for x in value]
+    else:
+        parts = [int(x) for x in str(value).split(",") if x.strip()]
+    if len(parts) == 1:
+        parts *= 2
+    if len(parts) != 2 or min(parts) < 0:
+        raise SystemExit(f"--refine: expected f or f_profile,f_face (integers >= 1, or 0), got {value!r}")
+    return parts[0], parts[1]
+
+
+def refine_value(f: tuple[int, int]):
+    """contact_refinement as the config writes it: an integer when isotropic, else [fu, fv]."""
+    return int(f[0]) if f[0] == f[1] else [int(f[0]), int(f[1])]
+
+
+def case_name(nu: int, nv: int, refine: tuple[int, int]) -> str:
+    fu, fv = refine
+    tag = "" if (fu, fv) == (1, 1) else (f"_refine{fu}" if fu == fv else f"_refine{fu}x{fv}")
+    return f"grid{nu}x{nv}" + tag
 
 
 def required_loads(cfg: dict) -> list[float]:
@@ -95,13 +117,14 @@ def merge_loads(requested: list[float], needed: list[float]) -> list[float]:
     return sorted(out)
 
 
-def case_config(base: dict, nu: int, nv: int, refine: int, loads: list[float], results: Path) -> dict:
+def case_config(base: dict, nu: int, nv: int, refine: tuple[int, int], loads: list[float],
+                results: Path) -> dict:
     cfg = copy.deepcopy(base)
     cfg["results"] = str(results)
     geo = cfg["hypoid"]["geometry"]
     geo["pinion_grid"] = {**geo.get("pinion_grid", {}), "nu": nu, "nv": nv}
     geo["gear_grid"] = {**geo.get("gear_grid", {}), "nu": nu, "nv": nv}
-    cfg["hypoid"]["ltca"]["contact_refinement"] = int(refine)
+    cfg["hypoid"]["ltca"]["contact_refinement"] = refine_value(refine)
     cfg["hypoid"]["ltca"]["loads"] = [int(v) if float(v).is_integer() else float(v) for v in loads]
     cfg["hypoid"].setdefault("verify", {})["enabled"] = False
     return cfg
@@ -235,8 +258,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--grids", default="21x31,31x45,41x61,61x91",
                     help="pinion and gear grids nu x nv (both alike), comma separated")
-    ap.add_argument("--refine", type=int, default=2,
-                    help="extra case: the study grid with hypoid.ltca.contact_refinement = this (0: skip)")
+    ap.add_argument("--refine", default=None,
+                    help="extra case: the study grid with hypoid.ltca.contact_refinement = f or "
+                         "f_profile,f_face (default: the study's; 1 or 0: none)")
     ap.add_argument("--loads", default="30,100,500,1000,2000,4000,6000", help="gear torques (N m)")
     ap.add_argument("--workdir", default=None, help="results of each case in DIR/<case>/ (default: temp dir)")
     ap.add_argument("--cores", type=int, default=2)
@@ -252,17 +276,19 @@ def main(argv=None):
     workdir.mkdir(parents=True, exist_ok=True)
     sg = base["hypoid"]["geometry"].get("pinion_grid", {})
     study = (int(sg.get("nu", 21)), int(sg.get("nv", 31)))
+    study_refine = parse_refine(base["hypoid"]["ltca"].get("contact_refinement", 1))
+    refine = study_refine if args.refine is None else parse_refine(args.refine)
 
-    cases = [(nu, nv, 1) for nu, nv in grids]
-    if args.refine and args.refine > 1:
-        cases.append((*study, int(args.refine)))
+    cases = [(nu, nv, (1, 1)) for nu, nv in grids]
+    if max(refine) > 1 and min(refine) >= 1:
+        cases.append((*study, refine))
     results = {}
     for nu, nv, f in cases:
         name = case_name(nu, nv, f)
         res_dir = workdir / name
         print(f"[{name}] building {res_dir / 'hypoid' / 'meshing.nc'} ...", file=sys.stderr, flush=True)
-        info = {"grid": [nu, nv], "contact_refinement": f, "results": str(res_dir),
-                "cells": [(nu - 1) * f + 1, (nv - 1) * f + 1]}
+        info = {"grid": [nu, nv], "contact_refinement": list(f), "results": str(res_dir),
+                "cells": [(nu - 1) * f[0] + 1, (nv - 1) * f[1] + 1]}
         info.update(run_case(case_config(base, nu, nv, f, loads, res_dir), res_dir, args.cores))
         info.update(benchmark_summary(res_dir / "benchmarks"))
         if "error" not in info:
@@ -277,7 +303,7 @@ def main(argv=None):
         results[name] = info
 
     ok = {n: r for n, r in results.items() if "error" not in r}
-    plain = sorted([n for n in ok if ok[n]["contact_refinement"] == 1], key=lambda n: ok[n]["grid"][0])
+    plain = sorted([n for n in ok if ok[n]["contact_refinement"] == [1, 1]], key=lambda n: ok[n]["grid"][0])
     fine3 = plain[-3:] if len(plain) >= 3 else []
     rich = []
     for j in range(len(loads)):
@@ -296,10 +322,13 @@ def main(argv=None):
     def title(name):
         r = results[name]
         nu, nv = r["grid"]
-        text = f"{nu} × {nv}" + (" (study)" if (nu, nv) == study and r["contact_refinement"] == 1 else "")
-        if r["contact_refinement"] > 1:
+        f = tuple(r["contact_refinement"])
+        text = f"{nu} × {nv}"
+        if f != (1, 1):
             cu, cv = r["cells"]
-            text += f", contact_refinement {r['contact_refinement']} (cells {cu} × {cv})"
+            text += f", contact_refinement {refine_value(f)} (cells {cu} × {cv})"
+        if (nu, nv) == study and f == study_refine:
+            text += " (study)"
         return text
 
     order = sorted(results, key=lambda n: (results[n]["contact_refinement"], results[n]["grid"][0]))
