@@ -508,23 +508,28 @@ def test_refined_contact_cells_lie_on_the_flank():
             surf.resample(bad)
 
 
-def test_refined_contact_cells_on_the_fe_grid(spur, base):
-    """Contact cells finer than the compliance grid (``contact_refinement`` 2): the bulk compliance
-    is the grid's at the cells that coincide with grid nodes and interpolated between them, the
-    LTCA keeps torque balance and complementarity (checked by the run), the unloaded TE of the
-    unmodified involutes stays zero, and the stiffness falls by the cell-size effect."""
+@pytest.mark.parametrize("factor", [2, (2, 1)])
+def test_refined_contact_cells_on_the_fe_grid(spur, base, factor):
+    """Contact cells finer than the compliance grid (``contact_refinement`` 2, and [2, 1] across
+    the profile only as in the study): the bulk compliance is the grid's at the cells that
+    coincide with grid nodes and interpolated between them, the LTCA keeps torque balance and
+    complementarity (checked by the run), the unloaded TE of the unmodified involutes stays zero,
+    the stiffness falls by the cell-size effect, and the artefact records each direction's
+    factor."""
     from hypoidlab.contact.separation import FlankSurface
     from hypoidlab.stages.hypoid_ltca import meshing_dataset
 
     _, gp, gg, pin, gear, phi2_ref = spur
     scale = 2e-11
-    cells = FlankSurface(gp).resample(2)
+    f_u, f_v = (factor, factor) if isinstance(factor, int) else factor
+    cells = FlankSurface(gp).resample(factor)
+    assert (cells.u.size, cells.v.size) == (f_u * (gp.u.size - 1) + 1, f_v * (gp.v.size - 1) + 1)
     geo = PairGeometry(cells, gg, pin, gear)
     contact = flank_influence(cells, E, NU, E, NU, near=3)
     model = HypoidLTCAModel(geo, _kernel(gp, scale), _kernel(gg, scale), contact, n_pairs=3,
                             phi2_ref=phi2_ref)
     nv_f, nv_c = cells.v.size, gp.v.size
-    on_node = (2 * np.arange(gp.u.size)[:, None] * nv_f + 2 * np.arange(nv_c)[None]).ravel()
+    on_node = (f_u * np.arange(gp.u.size)[:, None] * nv_f + f_v * np.arange(nv_c)[None]).ravel()
     idx, w = model._pin_idx[on_node], model._pin_w[on_node]
     np.testing.assert_allclose((w * (idx == np.arange(on_node.size)[:, None])).sum(1), 1.0, atol=1e-12)
     res = run_hypoid_ltca(model, LOADS, N_ROLL, phi_centre=base[1].roll.phi_centre)
@@ -533,14 +538,17 @@ def test_refined_contact_cells_on_the_fe_grid(spur, base):
     # finer cells are points of the pinion spline between its nodes: nanometres, 1e-7 rad = 5 nm)
     assert np.abs(res.roll.ute).max() <= 1e-7 and np.abs(coarse.ute).max() <= 1e-7
     # the cell-size effect (docs/ltca_hypoid.md): a loaded cell widens the discrete patch by up to a
-    # cell, so halving the cells lowers the stiffness, here by 8-10 % on a 13 x 5 grid
+    # cell, so halving the cells lowers the stiffness, here by 8-10 % on a 13 x 5 grid (less when
+    # only the profile direction is halved)
     change = res.roll.tvms.mean(1) / coarse.tvms.mean(1) - 1
     assert np.all((change < 0) & (change > -0.15)), change
     surf, blank, fake_pair = _fake_inputs(model)
     ds = meshing_dataset(res, model, fake_pair, blank, surf, {"side": "drive", "single_pair": False,
                                                          "edge_share_threshold": 1e-3},
                          {"pinion_fe_dof": 0, "gear_fe_dof": 0})
-    assert ds.sizes["pinion_u"] == cells.u.size and ds["pinion_u"].attrs["contact_refinement"] == 2
+    assert ds.sizes["pinion_u"] == cells.u.size and ds.sizes["pinion_v"] == cells.v.size
+    recorded = tuple(ds[d].attrs["contact_refinement"] for d in ("pinion_u", "pinion_v"))
+    assert recorded == (f_u, f_v)
 
 
 def test_extended_compliance_equals_joined_assembly(spur):
