@@ -88,10 +88,11 @@ hypoid:
       bore_ratio: 0.75
       full_ring: false
   geometry:
-    # LTCA contact grids, 41 x 61 nodes (profile x face): the grid-convergence study in
-    # docs/ltca_hypoid.md (benchmarks/ltca_hypoid_grid.py, 21 x 31 ... 61 x 91) shows a cell-size
-    # error of the mean TVMS against the extrapolation to zero cell size: at 2000 N m +17 % on
-    # 21 x 31, +11 % here (+33 % at 30 N m); hypoid.ltca.contact_refinement: 2 halves it
+    # LTCA grids, 41 x 61 nodes (profile x face): the FE load points, and the contact cells
+    # before hypoid.ltca.contact_refinement. The grid-convergence study in docs/ltca_hypoid.md
+    # (benchmarks/ltca_hypoid_grid.py, 21 x 31 ... 61 x 91) shows a cell-size error of the mean
+    # TVMS against the extrapolation to zero cell size: at 2000 N m +17 % on 21 x 31 cells, +11 %
+    # on 41 x 61 (+33 % at 30 N m)
     gear_grid:
       nu: 41
       nv: 61
@@ -122,7 +123,11 @@ hypoid:
     n_pairs: 5
     side: drive
     separation_cutoff: 3.0e-05
-    contact_refinement: 1
+    # contact cells 81 x 61, half as wide across the profile as the grid's: at 30 N m the CED
+    # cross-check misses 2 % at 1 position instead of 17, the stiffness error is +27 % instead of
+    # +33 %; [2, 2] would halve the error but costs 14 s per load case against the 10 s target
+    # (docs/ltca_hypoid.md, "Grid convergence")
+    contact_refinement: [2, 1]
     contact_near: 3
     single_pair: false
     kkt_tolerance: 1.0e-08

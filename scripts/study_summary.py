@@ -106,9 +106,10 @@ def hypoid_ltca(res: Path) -> None:
                   f"{100 * share[on, j].min():.2f}–{100 * share[on, j].max():.2f} %")
     from hypoidlab.contact.hypoid_ltca import pattern_extent
 
-    for i in (0, loads.size // 2, loads.size - 1):
-        lo, hi = pattern_extent(ds["contact_pressure"].values[i], ds["gear_plane"].values)
-        print(f"contact pattern at {loads[i]:g} N m: L {1e3 * lo[0]:+.1f} … {1e3 * hi[0]:+.1f} mm")
+    extents = [pattern_extent(ds["contact_pressure"].values[i], ds["gear_plane"].values)
+               for i in range(loads.size)]
+    print("contact pattern L (mm) by load: " + ", ".join(
+        f"{x:g} N m {1e3 * lo[0]:+.1f} … {1e3 * hi[0]:+.1f}" for x, (lo, hi) in zip(loads, extents)))
     for i, x in enumerate(loads):
         tv = ds["tvms"].values[i]
         spec = np.abs(np.fft.rfft(tv - tv.mean()))
