@@ -34,7 +34,7 @@ large-scale strictly monotone linear complementarity problems", Comput. Oper. Re
 587–596; Kim & Park, SIAM J. Sci. Comput. 33 (2011) 3261–3281 for the rule used here). From the
 warm-start free set (that of a neighbouring roll position), every infeasible index changes side
 at once: cells of F with q < 0 leave, cells outside with g < 0 join; the face is solved again.
-While the number of infeasible indices falls this usually reaches the solution in 2–4 faces,
+While the number of infeasible indices falls this usually reaches the solution in 2–6 faces,
 where the active-set method moves a few cells per factorisation. Pivoting alone need not
 terminate, so after a few rounds without progress (or a singular face) the active-set method
 above takes over from the best free set found; it gives the same unique minimiser either way.
@@ -166,8 +166,6 @@ def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float 
     n = s.size
     max_iter = 20 * n + 100 if max_iter is None else int(max_iter)
 
-    # feasible start: the warm-start face's minimiser clipped to p ≥ 0 and scaled to hᵀp = T,
-    # else the single cell with the smallest rigid closure s/h carrying all the torque
     memo = {}
 
     def face(free):  # the last face is solved again by the warm start and the loop: reuse it
@@ -177,6 +175,9 @@ def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float 
             memo[key] = _subproblem(C, s, h, torque, free, label)
         return memo[key]
 
+    # feasible start: the minimiser of the warm-start face (after pivoting from it) clipped to
+    # p ≥ 0 and scaled to hᵀp = T, else the single cell with the smallest rigid closure s/h
+    # carrying all the torque
     p = np.zeros(n)
     pivots = 0
     if active is not None or pivoting:
