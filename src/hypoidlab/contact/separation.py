@@ -160,6 +160,13 @@ def _basis_d1(t, k, x, ndu, left, right, N, dN):
 
 
 @njit(cache=True, inline="always")
+def _surface_work(k):
+    """The work arrays (ndu, left, right, Nu, dNu, Nv, dNv) of :func:`_surface_point`, degree k."""
+    return (np.empty((k + 1, k + 1)), np.empty(k + 1), np.empty(k + 1), np.empty(k + 1), np.empty(k + 1),
+            np.empty(k + 1), np.empty(k + 1))
+
+
+@njit(cache=True, inline="always")
 def _surface_point(tu, tv, c, k, u, v, S, Su, Sv, work):
     """S(u, v), S_u, S_v of the tensor-product spline (coefficients c[i, j, xyz]) into S, Su, Sv;
     ``work`` = (ndu, left, right, Nu, dNu, Nv, dNv) work arrays."""
@@ -229,8 +236,7 @@ def _evaluate_kernel(tu, tv, c, k, u, v):
     """S, S_u, S_v at the parameter arrays u, v (the compiled :meth:`FlankSurface.evaluate`)."""
     m = u.size
     S, Su, Sv = np.empty((m, 3)), np.empty((m, 3)), np.empty((m, 3))
-    work = (np.empty((k + 1, k + 1)), np.empty(k + 1), np.empty(k + 1), np.empty(k + 1), np.empty(k + 1),
-            np.empty(k + 1), np.empty(k + 1))
+    work = _surface_work(k)
     for i in range(m):
         _surface_point(tu, tv, c, k, u[i], v[i], S[i], Su[i], Sv[i], work)
     return S, Su, Sv
@@ -258,8 +264,7 @@ def _intersect_kernel(tu, tv, c, k, P, n, u0, v0, ulo, uhi, vlo, vhi, tol_u, tol
     r = np.empty(3)
     b = np.empty(3)
     step = np.empty(3)
-    work = (np.empty((k + 1, k + 1)), np.empty(k + 1), np.empty(k + 1), np.empty(k + 1), np.empty(k + 1),
-            np.empty(k + 1), np.empty(k + 1))
+    work = _surface_work(k)
     S_old = np.empty(3)
     for i in range(m):
         u = min(max(u0[i], ulo), uhi)
