@@ -106,9 +106,9 @@ def _subproblem(C, s, h, torque, free, label):
     return idx, theta * a - b, theta, ha, a
 
 
-def _violation_scale(C, p, s, h, theta) -> float:
+def _violation_scale(Cp, s, h, theta) -> float:
     """Gap scale max(|θ| max h, max |s|, max |Cp|) (m) of the stopping test g < −rtol·scale."""
-    return max(abs(theta) * float(np.max(h)), float(np.max(np.abs(s))), float(np.max(np.abs(C @ p))))
+    return max(abs(theta) * float(np.max(h)), float(np.max(np.abs(s))), float(np.max(np.abs(Cp))))
 
 
 def _principal_pivoting(face, C, s, h, free, rtol, stall: int = 3, max_rounds: int = 30):
@@ -125,11 +125,10 @@ def _principal_pivoting(face, C, s, h, free, rtol, stall: int = 3, max_rounds: i
             idx, q, theta, _, _ = face(free)
         except SolverError:
             break
-        p = np.zeros(s.size)
-        p[idx] = np.maximum(q, 0.0)
-        g = C[:, idx] @ q + s - h * theta
+        Cq, Cp = (C[:, idx] @ np.column_stack([q, np.maximum(q, 0.0)])).T  # face and clipped forces
+        g = Cq + s - h * theta
         leave = idx[q < 0]
-        join = np.flatnonzero(~free & (g < -rtol * _violation_scale(C, p, s, h, theta)))
+        join = np.flatnonzero(~free & (g < -rtol * _violation_scale(Cp, s, h, theta)))
         count = leave.size + join.size
         if count < best_count:
             best, best_count, stalled = idx[q > 0], count, 0
@@ -191,12 +190,11 @@ def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float 
             if start is not None and start.size:
                 free[:] = False
                 free[start] = True
-        if free.any():
-            idx, q, _, _, _ = face(free)
-            q = np.maximum(q, 0.0)
-            ht = float(h[idx] @ q)
-            if ht > 0:
-                p[idx] = q * (torque / ht)
+        idx, q, _, _, _ = face(free)
+        q = np.maximum(q, 0.0)
+        ht = float(h[idx] @ q)
+        if ht > 0:
+            p[idx] = q * (torque / ht)
     if not np.any(p > 0):
         j = int(np.argmin(s / h))
         p[j] = torque / h[j]
@@ -226,8 +224,9 @@ def solve_load_distribution(C, s, h, torque: float, active=None, *, rtol: float 
             p[:] = 0.0
             p[idx] = q
             free[idx[q <= 0]] = False
-            g = C @ p + s - h * theta
-            scale = _violation_scale(C, p, s, h, theta)
+            Cp = C @ p
+            g = Cp + s - h * theta
+            scale = _violation_scale(Cp, s, h, theta)
             g_out = np.where(free, np.inf, g)
             viol = g_out < -rtol * scale
             if not viol.any():
