@@ -152,6 +152,7 @@ def test_dynamics_notebook_standalone_finds_what_the_workflow_passed(study, monk
     finally:
         stray.unlink()
 
+
 def test_tca_pattern_ellipses_cut_at_the_flank_boundary(study):
     """The TCA contact ellipses of the geometry figure are clipped to the gear flank outline
     (the separation is computed on the flanks' extension; the tooth ends at the outline)."""
