@@ -96,6 +96,16 @@ def test_pair_checks_against_blank(f3):
         M.pair_geometry(bad)
 
 
+def test_spiral_bevel_without_offset_is_refused_by_name():
+    """The F.2 spiral bevel (a = 0) has a valid blank, but no pair frame: the stages after the
+    blank refuse it with an error naming the offset, not a failure inside the synthesis."""
+    blank = design_blank(load_case(CASES / "iso23509_F2_spiral_bevel.yaml"))
+    assert blank["a"] == 0.0
+    with pytest.raises(ConfigError, match=r"key 'a' = 0 mm: .* need a hypoid offset a > 0"):
+        M.pair_geometry(blank)
+    M.require_offset({"a": 15.0})  # the F.3 hypoid passes
+
+
 def test_summary_roundtrip_and_conjugate_meshing_at_P(f3):
     _, pair = f3
     g = M.formate_gear_generator(pair, "drive")

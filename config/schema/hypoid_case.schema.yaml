@@ -4,7 +4,8 @@ description: >
   Design data of a face-milled spiral bevel (Method 0, zero offset) or hypoid (Method 1, Gleason)
   gear pair in the nomenclature of ISO 23509:2016 (keys are the standard's symbols in ASCII).
   Units of the gear trade: mm, degrees, GPa, r/min; the stages convert to SI on reading.
-  Member 1 is the pinion, member 2 the wheel (gear).
+  Member 1 is the pinion, member 2 the wheel (gear). The blank stage takes both methods; the
+  machine settings and every stage after them need a hypoid (Method 1, a > 0).
 type: object
 additionalProperties: false
 required: [method, z1, z2, b2, rc0, alpha_dD, alpha_dC]

@@ -114,6 +114,20 @@ def _circ(axis, origin, P):
     return _unit(np.cross(axis, d)), _unit(d)
 
 
+def require_offset(data) -> None:
+    """Stop with :class:`ConfigError` unless the case or blank ``data`` has a hypoid offset a > 0.
+
+    The frames below take the pitch-plane normal from e_θ1 × e_θ2 and the tooth trace from the
+    sliding velocity at P; without offset the two circumferential directions coincide and the
+    pitch cones roll at P, so neither exists. A spiral bevel case (Method 0) is therefore a case
+    of the blank stage only."""
+    a = float(data.get("a", 0.0))
+    if not a > 0.0:
+        raise ConfigError(f"key 'a' = {a:g} mm: the machine settings, tooth surfaces and everything "
+                          "after them need a hypoid offset a > 0 (Method 1); a spiral bevel case "
+                          "(Method 0, a = 0) is computed by `hypoidlab blank` only")
+
+
 def pair_geometry(blank: dict) -> PairGeometry:
     """Pair frames and calculation point from an ISO 23509 blank (mm/deg dict of ``design_blank``).
 
@@ -127,6 +141,7 @@ def pair_geometry(blank: dict) -> PairGeometry:
     missing = [k for k in need if k not in blank]
     if missing:
         raise ConfigError(f"hypoid blank lacks the quantities {missing}")
+    require_offset(blank)
     if abs(float(blank["Sigma"]) - 90.0) > 1e-9:
         raise ConfigError(f"key 'Sigma': only a shaft angle of 90 deg is supported, got {blank['Sigma']}")
     mm, deg = 1e-3, np.pi / 180
