@@ -106,6 +106,33 @@ def test_hypoid_tangent_stiffness_is_d_emf_d_ced(study):
     assert np.max(np.abs(fixed_lambda / slope - 1)) > 1e-2  # measured 3.1 %
 
 
+def test_the_chain_runs_on_a_second_gear(study):
+    """Changing only ``hypoid.case`` (here the ISO 23509 F.3 hypoid, z = 13/42, a = 15 mm, no
+    design targets) builds blank, settings, surfaces, TCA, both FE compliances and the LTCA of
+    that gear, and the LTCA laws hold for it: torque balance and KKT at every position and load,
+    the gear torque carried by the meshing force (T = |F| λ_g up to the small wrench-pitch term), and
+    stiffness, |LTE| and contact ratio rising with load."""
+    work, _ = study
+    cfg = yaml.safe_load((work / "config" / "quick.yaml").read_text())
+    cfg["results"] = "results-f3"
+    cfg["hypoid"]["case"] = "config/cases/iso23509_F3_hypoid.yaml"
+    path = work / "config" / "f3.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    run = _snakemake(work, "results-f3/hypoid/meshing.nc", "--configfile", str(path))
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-5000:]
+    from hypoidlab.io import read_artefact
+
+    ds = read_artefact(work / "results-f3" / "hypoid" / "meshing.nc")
+    assert (int(ds.attrs["z_pinion"]), int(ds.attrs["z_gear"])) == (13, 42)
+    assert float(ds["torque_residual"].max()) <= 1e-9 and float(ds["kkt_residual"].max()) <= 1e-9
+    torque = ds["load"].values[:, None]
+    carried = ds["emf"].values * ds["lambda_gear"].values
+    assert np.max(np.abs(carried / torque - 1)) <= 1e-3  # the pitch term: 1e-4 on this gear
+    assert np.all(np.diff(ds["tvms"].mean("roll").values) > 0)
+    assert np.all(np.diff(np.abs(ds["lte"].mean("roll").values)) > 0)
+    assert np.all(np.diff(ds["contact_ratio"].values) >= 0)
+
+
 def test_study_summary_reads_the_quick_results(study):
     """scripts/study_summary.py (the numbers the docs quote) runs on a study's results and prints
     what the artefacts hold; the skipped hypoid FE check of the quick config is reported."""
@@ -286,6 +313,8 @@ def test_config_values_rerun_only_the_stages_that_read_them(study):
      "fourier.max_order = 6 needs 2n+1 = 13 samples"),
     ("sweep_order", lambda c: c["dynamics"]["sweeps"]["omega"].update(orders=[2, 9, "selected"]),
      "dynamics.sweeps.omega.orders: orders [9] exceed fourier.max_order = 5"),
+    ("spiral_bevel", lambda c: c["hypoid"].update(case="config/cases/iso23509_F2_spiral_bevel.yaml"),
+     "invalid gear case: key 'a' = 0 mm"),
 ])
 def test_inconsistent_sections_stop_before_any_job(study, name, change, message):
     work, _ = study
