@@ -106,6 +106,31 @@ def test_spiral_bevel_without_offset_is_refused_by_name():
     M.require_offset({"a": 15.0})  # the F.3 hypoid passes
 
 
+def test_mirror_image_pair_gets_mirror_image_machine_settings(tmp_path):
+    """The truck pair with the hands swapped (right-hand pinion) is its mirror image: the local
+    synthesis must give the same cutter-radius mismatch, blade parabola and D, and C of opposite
+    sign (the modified roll's quadratic term is odd in the roll angle), both flanks. A contact
+    ellipse from a one-diagonal cross-derivative stencil missed this by 0.9 % in Δr."""
+    from hypoidlab.geometry.hypoid.synthesis import design_settings
+    from hypoidlab.stages.machine_settings import load_pair
+
+    text = TRUCK.read_text()
+    assert "\nhand1: left" in text
+    mirror = tmp_path / "truck_right.yaml"
+    mirror.write_text(text.replace("\nhand1: left", "\nhand1: right"))
+    reports = []
+    for path in (TRUCK, mirror):
+        case, _, pair, settings = load_pair(str(path))
+        design = design_settings(pair, settings, case.get("design_targets"), iterations=1)
+        reports.append({side: design[side]["report"] for side in M.SIDES})
+    left, right = reports
+    for side in M.SIDES:
+        for key, sign in (("d_radius", 1), ("a_p", 1), ("roll_D", 1), ("roll_C", -1),
+                          ("ellipse_length", 1), ("path_angle", 1)):
+            a, b = left[side][key], sign * right[side][key]
+            assert abs(a - b) <= 1e-5 * abs(a), (side, key, a, b)
+
+
 def test_summary_roundtrip_and_conjugate_meshing_at_P(f3):
     _, pair = f3
     g = M.formate_gear_generator(pair, "drive")

@@ -290,19 +290,26 @@ class TCA:
         r, _, _ = _fixed(gen, place, y, phis)
         return ((r - r0) * N).sum(-1)
 
-    def curvature_form(self, res: TCAResult, i: int, h: float = 0.5e-3):
-        """Quadratic form B (2x2, 1/m) of the gap at TCA point i in the tangent basis (e1, e2)."""
+    def curvature_form(self, res: TCAResult, i: int, h: float = 0.125e-3):
+        """Quadratic form B (2x2, 1/m) of the gap g = ½ xᵀB x at TCA point i in the tangent basis
+        (e1, e2), by central differences of the gap heights at offsets h: B_aa, B_bb from the
+        three-point rule, B_ab from the four diagonal samples, (g₊₊ − g₊₋ − g₋₊ + g₋₋)/(4h²).
+        The stencil is symmetric under x → −x and y → −y, so a mirror-image pair gets the
+        mirror-image form (a one-diagonal cross term is not: its O(h²) error has terms odd in y).
+        Truncation O(h²): on the truck case the synthesised cutter-radius mismatch changes by
+        −0.04 % from h = 0.125 to 0.0625 mm (−0.8 % at the earlier 0.5 mm)."""
         r0, N = res.point[i], res.normal[i]
         e1 = self.ea - (self.ea @ N) * N
         e1 /= np.linalg.norm(e1)
         e2 = np.cross(N, e1)
-        offs = h * np.array([[1, 0], [-1, 0], [0, 1], [0, -1], [1, 1], [-1, -1]], dtype=float)
+        offs = h * np.array([[1, 0], [-1, 0], [0, 1], [0, -1], [1, 1], [-1, -1], [1, -1], [-1, 1]],
+                            dtype=float)
         w1 = self._height_samples(self.g1, self.p1, res.x_pinion[i], res.phi1[i], r0, N, e1, e2, offs)
         w2 = self._height_samples(self.g2, self.p2, res.x_gear[i], res.phi2[i], r0, N, e1, e2, offs)
         g = w2 - w1
         Baa = (g[0] + g[1]) / h**2
         Bbb = (g[2] + g[3]) / h**2
-        Bab = (g[4] + g[5] - g[0] - g[1] - g[2] - g[3]) / (2 * h**2)
+        Bab = (g[4] + g[5] - g[6] - g[7]) / (4 * h**2)
         return np.array([[Baa, Bab], [Bab, Bbb]]), e1, e2
 
     def ellipse(self, res: TCAResult, i: int, delta: float = ELASTIC_APPROACH):
