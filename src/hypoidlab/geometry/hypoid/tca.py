@@ -296,8 +296,8 @@ class TCA:
         three-point rule, B_ab from the four diagonal samples, (g₊₊ − g₊₋ − g₋₊ + g₋₋)/(4h²).
         The stencil is symmetric under x → −x and y → −y, so a mirror-image pair gets the
         mirror-image form (a one-diagonal cross term is not: its O(h²) error has terms odd in y).
-        Truncation O(h²): on the truck case the synthesised cutter-radius mismatch changes by
-        −0.04 % from h = 0.125 to 0.0625 mm (−0.8 % at the earlier 0.5 mm)."""
+        Truncation O(h²): on the truck case the synthesised cutter-radius mismatch at h = 0.125 mm
+        lies 0.04 % below its value at 0.0625 mm (0.8 % below at 0.5 mm)."""
         r0, N = res.point[i], res.normal[i]
         e1 = self.ea - (self.ea @ N) * N
         e1 /= np.linalg.norm(e1)
