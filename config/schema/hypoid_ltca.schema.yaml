@@ -20,10 +20,9 @@ properties:
     description: roll positions per mesh cycle 2 pi / z1, uniformly spaced, end point excluded (1)
   n_pairs:
     type: integer
-    minimum: 3
-    maximum: 9
+    enum: [3, 5, 7, 9]
     default: 5
-    description: tooth pairs tracked at every position, odd; the stage stops if an untracked pair could touch (1)
+    description: tooth pairs tracked at every position, odd (a window symmetric about the central pair); the stage stops if an untracked pair could touch (1)
   side:
     type: string
     enum: [drive, coast]
