@@ -99,10 +99,3 @@ def test_contact_refinement_one_factor_or_two():
             validate(dict(base, contact_refinement=bad), "hypoid_ltca")
     with pytest.raises(ConfigError, match=r"integer >= 1 <= 4; or array of 2 integer >= 1 <= 4"):
         validate(dict(base, contact_refinement=[0, 1]), "hypoid_ltca")
-
-
-def test_hypoid_tracked_pairs_must_be_odd():
-    """The tracked window is symmetric about the central pair, so an even count is refused by name."""
-    with pytest.raises(ConfigError, match=r"key 'n_pairs': 4 is not one of \[3, 5, 7, 9\]"):
-        validate({"n_pairs": 4}, "hypoid_ltca")
-    assert validate({"n_pairs": 7}, "hypoid_ltca")["n_pairs"] == 7

@@ -292,8 +292,10 @@ def test_config_schema_rejects_bad_input():
                                                       5000, 6000]
     with pytest.raises(ConfigError, match=r"loads.*allowed: > 0"):
         validate({"loads": [100, 0]}, "hypoid_ltca")
-    with pytest.raises(ConfigError, match=r"n_pairs.*allowed: >= 3"):
-        validate({"n_pairs": 2}, "hypoid_ltca")
+    # the tracked window is symmetric about the central pair: odd counts only, refused by name
+    for bad in (2, 4):
+        with pytest.raises(ConfigError, match=rf"key 'n_pairs': {bad} is not one of \[3, 5, 7, 9\]"):
+            validate({"n_pairs": bad}, "hypoid_ltca")
 
 
 def test_tca_comparison_periodic_interpolation():
