@@ -1,6 +1,7 @@
 """Unloaded TCA of the hypoid pair: exact conjugate (TE ≡ 0, line contact), local synthesis
 meets its design targets, tangency and gap-field methods agree, V-H sensitivity."""
 
+import inspect
 from pathlib import Path
 
 import numpy as np
@@ -85,6 +86,23 @@ def test_synthesized_pinion_meets_design_targets(design):
     # contact ellipse at 6.32 um close to the target length
     a, _b, _, lam = tca.ellipse(res, i0)
     assert lam[0] > 0 and abs(2 * a - 0.2 * (pair.gear.b_toe + pair.gear.b_heel)) < 0.5e-3
+
+
+def test_contact_ellipse_form_converges_at_second_order(design):
+    """The gap's quadratic form at the mean point (the contact ellipse) by central differences:
+    its eigenvalues converge as h² (successive differences shrink 4× per halving of the step), and
+    the default step is within 0.3 % of a 4× finer one (the earlier 0.5 mm was 2 % off on λ_min)."""
+    pair, d = design
+    g, p = d["drive"]["gear"], d["drive"]["pinion"]
+    tca = _bounded_tca(pair, "drive", g, p)
+    res = tca.run(1.2 * 2 * np.pi / pair.pinion.z, 14)
+    i0 = int(np.argmin(np.abs(res.phi1)))
+    h0 = inspect.signature(tca.curvature_form).parameters["h"].default
+    lam = {f: np.linalg.eigvalsh(tca.curvature_form(res, i0, h=h0 * f)[0]) for f in (4, 2, 1, 0.5, 0.25)}
+    assert np.all(lam[1] > 0)
+    ratio = (lam[4] - lam[2]) / (lam[2] - lam[1])
+    assert np.all((ratio > 3.5) & (ratio < 4.5)), ratio
+    assert np.max(np.abs(lam[1] / lam[0.25] - 1)) < 3e-3
 
 
 def test_gap_field_agrees_with_tangency_and_vh_signs(design):
