@@ -72,7 +72,7 @@ def main(argv=None):
     from hypoidlab.config import validate
     from hypoidlab.contact.boussinesq import flank_influence
     from hypoidlab.contact.hypoid_ltca import HypoidLTCAModel, run_hypoid_ltca
-    from hypoidlab.contact.separation import FlankSurface, PairGeometry
+    from hypoidlab.contact.separation import FlankSurface, PairGeometry, contact_line_slope
     from hypoidlab.io import read_artefact
     from hypoidlab.stages.hypoid_ltca import grid_of, member_compliance, placement_of
 
@@ -114,16 +114,19 @@ def main(argv=None):
     z1, z2 = int(surfaces.attrs["z1"]), int(surfaces.attrs["z2"])
     gp, gg = grid_of(surfaces, "pinion", side), grid_of(surfaces, "gear", side)
     cells = FlankSurface(gp).resample(lt["contact_refinement"])  # as the stage: contact cells
-    geo = PairGeometry(cells, gg, placement_of(surfaces, "pinion", side, z1),
-                       placement_of(surfaces, "gear", side, z2))
+    places = placement_of(surfaces, "pinion", side, z1), placement_of(surfaces, "gear", side, z2)
+    shear = lt["contact_cell_shear"]
+    t0 = time.perf_counter()
+    shear = contact_line_slope(PairGeometry(cells, gg, *places)) if shear == "auto" else float(shear)
+    out.update(contact_cell_shear=shear, contact_cell_shear_time_s=time.perf_counter() - t0)
+    geo = PairGeometry(cells, gg, *places, shear=shear)
     E, nu = float(blank["youngs_modulus"]), float(blank["poisson_ratio"])
     t0 = time.perf_counter()
-    contact = flank_influence(cells, E, nu, E, nu, near=lt["contact_near"])
+    contact = flank_influence(cells, E, nu, E, nu, near=lt["contact_near"], shear=shear)
     out["contact_compliance_time_s"] = time.perf_counter() - t0
 
     def make_model(backend="compiled"):
-        g = PairGeometry(cells, gg, placement_of(surfaces, "pinion", side, z1),
-                         placement_of(surfaces, "gear", side, z2))
+        g = PairGeometry(cells, gg, *places, shear=shear)
         g.surface.backend = g.pin_surface.backend = backend
         return HypoidLTCAModel(g, comps["pinion"], comps["gear"], contact, n_pairs=lt["n_pairs"],
                                cutoff=lt["separation_cutoff"])

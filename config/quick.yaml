@@ -118,6 +118,7 @@ hypoid:
     side: drive
     separation_cutoff: 3.0e-05
     contact_refinement: 1
+    contact_cell_shear: 0
     contact_near: 1.5
     single_pair: false
     kkt_tolerance: 1.0e-08

@@ -207,6 +207,34 @@ def test_touching_cells_of_a_skewed_grid_averaged_whatever_their_grid_indices():
     A = 0.5 * (A + A.T)
     np.testing.assert_allclose(C[rows, cols], A[rows, cols], rtol=2e-3)
 
+def test_cells_sheared_along_the_contact_line():
+    """``flank_cells(grid, shear)``: on a plane grid with ∂r/∂u = 0.4 mm e_u, ∂r/∂v = 0.9 mm e_v
+    (90° and 60° between them) the cells lie along t = shear ∂r/∂u + ∂r/∂v, as long as the
+    sheared box (|t| Δv) and as wide as the parallelogram across its long side (area / |t|);
+    the matrix stays symmetric positive definite, and a uniform pressure over the whole grid
+    (which no tiling can change) gives the unsheared displacement at the centre (measured
+    ≤ 6e-4: the rectangles only approximate the sheared parallelograms)."""
+    for gamma in (90.0, 60.0):
+        g = _skewed_grid(gamma, 41, 21)
+        ru, rv = g.position[1, 0] - g.position[0, 0], g.position[0, 1] - g.position[0, 0]
+        inner = np.zeros(g.shape, bool)
+        inner[1:-1, 1:-1] = True
+        inner = inner.ravel()
+        w0 = bq.flank_influence(g, E, NU, E, NU) @ g.area.ravel()
+        for shear in (2.0, -1.5):
+            cells = bq.flank_cells(g, shear)
+            t = shear * ru + rv
+            L = np.linalg.norm(t)
+            np.testing.assert_allclose(cells.e_t[inner], np.broadcast_to(t / L, (inner.sum(), 3)), atol=1e-12)
+            np.testing.assert_allclose(cells.height[inner], L, rtol=1e-12)
+            np.testing.assert_allclose(cells.width[inner], np.linalg.norm(np.cross(ru, t)) / L, rtol=1e-12)
+            assert (cells.width * cells.height).sum() == pytest.approx(g.area.sum(), rel=1e-12)
+            C = bq.flank_influence(g, E, NU, E, NU, shear=shear)
+            assert np.allclose(C, C.T) and np.linalg.eigvalsh(C).min() > 0
+            mid = 20 * 21 + 10
+            assert (C @ g.area.ravel())[mid] == pytest.approx(w0[mid], rel=1e-3)
+
+
 def test_bad_material_raises():
     with pytest.raises(ValueError, match="nu1"):
         bq.compliance_factor(E, 0.6)

@@ -296,6 +296,11 @@ def test_config_schema_rejects_bad_input():
     for bad in (2, 4):
         with pytest.raises(ConfigError, match=rf"key 'n_pairs': {bad} is not one of \[3, 5, 7, 9\]"):
             validate({"n_pairs": bad}, "hypoid_ltca")
+    assert validate({"contact_cell_shear": "auto"}, "hypoid_ltca")["contact_cell_shear"] == "auto"
+    for bad in ("yes", 5000):
+        with pytest.raises(ConfigError, match=r"contact_cell_shear.*allowed: string one of \['auto'\]; "
+                                              r"or number >= -1000 <= 1000"):
+            validate({"contact_cell_shear": bad}, "hypoid_ltca")
 
 
 def test_tca_comparison_periodic_interpolation():
@@ -576,3 +581,64 @@ def test_extended_compliance_equals_joined_assembly(spur):
     raw_t = model.assemble(pos, pa[~old], na[~old], pa[old], na[old]).T
     cross = pa[old][:, None] != pa[~old][None, :]  # entries between different tooth pairs
     assert np.abs(raw - raw_t)[cross].max() > 1e-3 * np.abs(raw)[cross].max()
+
+
+def _sheared_parameters(gp: FlankGrid, k: float, margin: float) -> FlankGrid:
+    """The spur flank on parameters (u', v) with u = u' + k v, u' over the grid's u range less
+    ``margin`` at both ends: the same surface, its straight contact lines (u = const) run along
+    du'/dv = −k on the new grid."""
+    from hypoidlab.contact.separation import FlankSurface
+    from hypoidlab.geometry.grid import principal_curvatures, tributary_area
+
+    u = np.linspace(gp.u[0] + margin, gp.u[-1] - margin, gp.u.size)
+    U = u[:, None] + k * gp.v[None, :]
+    V = np.broadcast_to(gp.v[None, :], U.shape)
+    S, Su, Sv = FlankSurface(gp).evaluate(U, V)
+    n = np.cross(Su, Sv)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    n *= np.sign(n.reshape(-1, 3)[0] @ gp.normal[0, 0])
+    pos, nrm = S.reshape(*U.shape, 3), n.reshape(*U.shape, 3)
+    k1, k2 = principal_curvatures(pos, nrm, u, gp.v)
+    return FlankGrid(pos, nrm, tributary_area(pos), k1, k2, u, gp.v, gp.member, gp.side)
+
+
+@pytest.mark.parametrize("k", [0.0, 6.0])
+def test_contact_line_slope_on_sheared_parameters(spur, k):
+    """The spur pair's contact lines are straight across the face; on parameters sheared by k
+    the rigid TCA must find them along du/dv = −k."""
+    from hypoidlab.contact.separation import contact_line_slope
+
+    _, gp, gg, pin, gear, phi2_ref = spur
+    geo = PairGeometry(_sheared_parameters(gp, k, 0.06), gg, pin, gear)
+    slope = contact_line_slope(geo, phi2_ref=phi2_ref)
+    assert slope == pytest.approx(-k, abs=0.01 * max(k, 1.0))
+
+
+def test_cells_along_the_contact_line_remove_the_skew_of_the_grid(spur):
+    """Single-pair contact stiffness of the spur pair (half-space only, the bulk negligible; mean
+    over the single-contact positions of 40 per cycle) on cells of one size: a grid with its
+    contact lines along v (rectangular cells along the line), the same flank on parameters
+    sheared by k (the lines cross the cells obliquely, so a closed cell spreads its load across
+    the line: stiffer), and those sheared cells aligned with the line again (shear = −k): back to
+    the first."""
+    _, gp, gg, pin, gear, phi2_ref = spur
+    k, margin = 6.0, 0.06
+
+    def tvms(grid, shear):
+        geo = PairGeometry(grid, gg, pin, gear, shear=shear)
+        contact = flank_influence(grid, E, NU, E, NU, near=1.5, shear=shear)
+        model = HypoidLTCAModel(geo, _kernel(grid, 1e-16), _kernel(gg, 1e-16), contact, n_pairs=3,
+                                phi2_ref=phi2_ref)
+        rr = run_hypoid_ltca(model, [300.0], 40).roll
+        single = rr.pair_force[0].max(axis=-1) > 0.999 * rr.pair_force[0].sum(axis=-1)
+        return rr.tvms[0], single
+
+    straight, s1 = tvms(_sheared_parameters(gp, 0.0, margin), 0.0)
+    skewed, s2 = tvms(_sheared_parameters(gp, k, margin), 0.0)
+    aligned, s3 = tvms(_sheared_parameters(gp, k, margin), -k)
+    one = s1 & s2 & s3  # positions where one pair carries the load on all three
+    assert one.sum() >= 5
+    straight, skewed, aligned = straight[one].mean(), skewed[one].mean(), aligned[one].mean()
+    # measured: skewed +8.7 %, aligned +0.6 %: the alignment removes more than 3/4 of the skew
+    assert skewed > 1.05 * straight
+    assert aligned == pytest.approx(straight, rel=0.02)

@@ -106,6 +106,39 @@ def test_hypoid_tangent_stiffness_is_d_emf_d_ced(study):
     assert np.max(np.abs(fixed_lambda / slope - 1)) > 1e-2  # measured 3.1 %
 
 
+def test_cells_along_the_contact_line_converge_faster(study):
+    """On the quick hypoid chain, contact cells sheared along the measured contact line
+    (``contact_cell_shear: auto``) give a mean TVMS nearer to that of cells 4× finer in both
+    directions than the grid's own boxes do, at one and at two cells per grid cell (the cell-size
+    error falls with the cells' width across the line, docs/ltca_hypoid.md); the slope is that of
+    the study pair's contact line (measured 44.9 … 47.6 1/m on these grids, 48.6 on the study's)."""
+    from hypoidlab.config import validate
+    from hypoidlab.contact.hypoid_ltca import run_hypoid_ltca
+    from hypoidlab.io import read_artefact
+    from hypoidlab.stages.hypoid_ltca import build_model
+
+    work, _ = study
+    out = work / QUICK_RESULTS / "hypoid"
+    params = validate(yaml.safe_load((work / "config" / "quick.yaml").read_text())["hypoid"]["ltca"],
+                      "hypoid_ltca")
+    blank = read_artefact(out / "blank.nc")
+    inputs = (read_artefact(out / "surfaces.nc"), read_artefact(out / "compliance_pinion.nc"),
+              read_artefact(out / "compliance_gear.nc"), float(blank["youngs_modulus"]),
+              float(blank["poisson_ratio"]))
+    loads = [100.0, 2000.0]
+
+    def tvms(shear, f):
+        model, _ = build_model(*inputs, dict(params, contact_cell_shear=shear, contact_refinement=f))
+        return model.geo.shear, run_hypoid_ltca(model, loads, params["n_roll"]).roll.tvms.mean(axis=1)
+
+    _, fine = tvms(0, 4)
+    for f in (1, 2):
+        shear, aligned = tvms("auto", f)
+        _, boxes = tvms(0, f)
+        assert 40 < shear < 55
+        assert np.all(np.abs(aligned - fine) < np.abs(boxes - fine))
+
+
 def test_the_chain_runs_on_a_second_gear(study):
     """Changing only ``hypoid.case`` (here the ISO 23509 F.3 hypoid, z = 13/42, a = 15 mm, no
     design targets) builds blank, settings, surfaces, TCA, both FE compliances and the LTCA of

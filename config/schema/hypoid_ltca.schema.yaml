@@ -40,6 +40,18 @@ properties:
       - {type: array, items: {type: integer, minimum: 1, maximum: 4}, minItems: 2, maxItems: 2}
     default: 1
     description: contact cells per pinion grid cell and direction, or [across the profile (u), along the face (v)]; the cells are resampled from the flank spline, the bulk FE compliance (on the grid nodes) is interpolated at them, the half-space part is computed on them, so the contact patch resolution is decoupled from the FE load points (1)
+  contact_cell_shear:
+    oneOf:
+      - {type: string, enum: [auto]}
+      - {type: number, minimum: -1000, maximum: 1000}
+    default: 0
+    description: >
+      du/dv of the contact cells' long sides in the pinion's (u, v) parameters (u fraction of the
+      depth, v face position in m; 1/m): 0 keeps the tributary boxes of the grid; "auto" shears
+      them along the instantaneous contact line measured from the rigid TCA, so that their narrow
+      side lies across the line — on the study pair the mean TVMS of 81 x 61 cells drops 2.4-8 %
+      toward the zero-cell limit at the same cost, but the per-position CED cross-check at light
+      load gets worse (docs/ltca_hypoid.md, "Cells along the contact line")
   contact_near:
     type: number
     minimum: 1.5

@@ -42,6 +42,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, vectorize
 
+from ..geometry.grid import tributary_interval
+
 
 def compliance_factor(E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0) -> float:
     """K = (1 − ν1²)/(π E1) + (1 − ν2²)/(π E2) (m²/N); ``E2 = inf`` gives one body alone."""
@@ -281,22 +283,40 @@ class FlankCells:
         return _scaled_symmetric(out, dx, dy, E1, nu1, E2, nu2)
 
 
-def flank_cells(grid) -> FlankCells:
+def flank_cells(grid, shear: float = 0.0) -> FlankCells:
     """:class:`FlankCells` of a :class:`~hypoidlab.geometry.grid.FlankGrid`: the cells of the LTCA
-    and the places of the FE load patches on the half-space."""
+    and the places of the FE load patches on the half-space.
+
+    With ``shear`` = du/dv ≠ 0 the cells are the tributary boxes sheared along the parameter
+    direction (shear, 1) (the contact line, :func:`~hypoidlab.contact.separation.contact_line_slope`):
+    rectangles of the same area A with the long side along t = shear ∂r/∂u + ∂r/∂v (in the
+    tangent plane), height = |t| Δv (Δv the node's tributary parameter interval) and width =
+    A/height across it."""
     pos = np.asarray(grid.position)
-    du = np.linalg.norm(np.diff(pos, axis=0), axis=-1)  # (nu-1, nv)
-    ds = 0.5 * (np.pad(du, [(1, 0), (0, 0)]) + np.pad(du, [(0, 1), (0, 0)]))
-    _, es, et = tangent_frames(grid)
-    width = ds.ravel()
-    return FlankCells(pos.reshape(-1, 3), es, et, width, np.asarray(grid.area, float).ravel() / width)
+    if not shear:
+        du = np.linalg.norm(np.diff(pos, axis=0), axis=-1)  # (nu-1, nv)
+        ds = 0.5 * (np.pad(du, [(1, 0), (0, 0)]) + np.pad(du, [(0, 1), (0, 0)]))
+        _, es, et = tangent_frames(grid)
+        width = ds.ravel()
+        return FlankCells(pos.reshape(-1, 3), es, et, width, np.asarray(grid.area, float).ravel() / width)
+    n, _, _ = tangent_frames(grid)
+    ru = np.gradient(pos, grid.u, axis=0).reshape(-1, 3)
+    t = shear * ru + np.gradient(pos, grid.v, axis=1).reshape(-1, 3)
+    t -= (t * n).sum(1, keepdims=True) * n
+    length = np.linalg.norm(t, axis=1)
+    et = t / length[:, None]
+    es = np.cross(et, n)
+    es *= np.sign((es * ru).sum(1, keepdims=True))
+    lo, hi = tributary_interval(grid.v)
+    height = length * np.broadcast_to((hi - lo)[None, :], grid.shape).ravel()
+    return FlankCells(pos.reshape(-1, 3), es, et, np.asarray(grid.area, float).ravel() / height, height)
 
 
 def flank_influence(grid, E1: float, nu1: float, E2: float = np.inf, nu2: float = 0.0,
-                    near: float = 3.0) -> np.ndarray:
+                    near: float = 3.0, shear: float = 0.0) -> np.ndarray:
     """Half-space compliance between the cells of one flank grid (N×N, m/N, N = nu·nv):
     :meth:`FlankCells.influence` of :func:`flank_cells` (node order = C order of the (nu, nv)
-    grid). With both moduli this is the local contact compliance of a contacting pair (the LTCA's
-    contact matrix); with E2 = inf, that of one member alone.
+    grid; ``shear`` as there). With both moduli this is the local contact compliance of a
+    contacting pair (the LTCA's contact matrix); with E2 = inf, that of one member alone.
     """
-    return flank_cells(grid).influence(E1, nu1, E2, nu2, near)
+    return flank_cells(grid, shear).influence(E1, nu1, E2, nu2, near)

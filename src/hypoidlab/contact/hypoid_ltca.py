@@ -219,7 +219,7 @@ def half_space_factor(model: LTCAModel, cells=None) -> float:
     compliance (there C_ij = K/2 (I_ij/A_j + I_ji/A_i) with the cell-centre integral I of
     :func:`hypoidlab.contact.boussinesq.rectangle_integral`, Johnson 1985 §3.2); ``cells`` the
     model's :func:`~hypoidlab.contact.boussinesq.flank_cells` (computed when not given)."""
-    cells = flank_cells(model.geo.pinion) if cells is None else cells
+    cells = flank_cells(model.geo.pinion, model.geo.shear) if cells is None else cells
     w, h = cells.width, cells.height
     i, j = 0, w.size - 1  # opposite corners of the grid: beyond any near-field averaging
     Iij = rectangle_integral(0.0, 0.0, *cells.offsets(i, j), w[j], h[j]) / (w[j] * h[j])
@@ -258,7 +258,7 @@ def load_centre_displacements(model: LTCAModel, pos, res, K: float | None = None
     n = np.array([pos.gaps[a].normal[k] for a, k in zip(pa, na)]).reshape(-1, 3)
     ug = np.array([pos.gaps[a].u_gear[k] for a, k in zip(pa, na)])
     vg = np.array([pos.gaps[a].v_gear[k] for a, k in zip(pa, na)])
-    cells = flank_cells(geo.pinion) if cells is None else cells  # geometry only: callers pass it once
+    cells = flank_cells(geo.pinion, geo.shear) if cells is None else cells  # geometry: callers pass it once
     if K is None:
         K = half_space_factor(model, cells)
     pin = geo.pinion
@@ -357,7 +357,7 @@ def run_hypoid_ltca(model: HypoidLTCAModel, torques: Sequence[float], n_roll: in
     offset = np.full((nr, npair), np.nan)
     theta_max = rr.theta.max(axis=0)
     surf = model.geo.surface
-    cells = flank_cells(model.geo.pinion)
+    cells = flank_cells(model.geo.pinion, model.geo.shear)
     K = half_space_factor(model, cells)
     geo_clock = np.array(rr.timing["geometry"], float)
     solve_clock = np.array(rr.timing["solve"], float)

@@ -224,7 +224,7 @@ class LTCAModel:
         gear = geometry.gear
         k1 = float(np.max(np.abs(pin.kappa1)) + np.max(np.abs(gear.kappa1)))
         k2 = float(np.max(np.abs(pin.kappa2)) + np.max(np.abs(gear.kappa2)))
-        du, dv = 2 * float(np.max(geometry.half_du)), 2 * float(np.max(geometry.half_dv))
+        du, dv = geometry.cell_extent()
         self._cell_margin = 2.0 * (du**2 * k1 + dv**2 * k2) / 8.0
 
     # -- roll geometry ------------------------------------------------------------------------

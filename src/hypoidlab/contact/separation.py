@@ -44,7 +44,13 @@ from numba import njit
 from scipy.interpolate import NdBSpline, make_interp_spline
 from scipy.spatial import cKDTree
 
-from ..geometry.grid import FlankGrid, principal_curvatures, rotation_matrix, tributary_area
+from ..geometry.grid import (
+    FlankGrid,
+    principal_curvatures,
+    rotation_matrix,
+    tributary_area,
+    tributary_interval,
+)
 
 
 def axis_rotation(axis, angle: float) -> np.ndarray:
@@ -109,13 +115,6 @@ def _spacing(position: np.ndarray, axis: int) -> np.ndarray:
         lo = np.concatenate([d[:, :1], d], axis=1)
         hi = np.concatenate([d, d[:, -1:]], axis=1)
     return 0.5 * (lo + hi)
-
-
-def _tributary(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Lower and upper ends of each grid point's tributary interval (halfway to neighbours)."""
-    x = np.asarray(x, float)
-    mid = 0.5 * (x[1:] + x[:-1])
-    return np.concatenate([[x[0]], mid]), np.concatenate([mid, [x[-1]]])
 
 
 # ---------------------------------------------------------------------------------------------
@@ -518,7 +517,12 @@ class PairGeometry:
     """Pinion flank nodes against the gear flank: separations for any tooth pair and angle."""
 
     def __init__(self, pinion: FlankGrid, gear: FlankGrid, pinion_place: MemberPlacement,
-                 gear_place: MemberPlacement, real_edges=("u_max", "v_min", "v_max")):
+                 gear_place: MemberPlacement, real_edges=("u_max", "v_min", "v_max"), shear: float = 0.0):
+        if not np.isfinite(shear):
+            raise ValueError(f"PairGeometry: the cell shear du/dv must be finite, got {shear!r}")
+        #: du/dv of the cells' long sides in the pinion's (u, v) parameters; 0: the tributary
+        #: boxes, else the boxes sheared along the contact line (:meth:`refine_cells`)
+        self.shear = float(shear)
         self.pinion, self.gear = pinion, gear
         self.pin_place, self.gear_place = pinion_place, gear_place
         self.surface = FlankSurface(gear)
@@ -543,8 +547,8 @@ class PairGeometry:
         _, Su, Sv = self.pin_surface.evaluate(pinion.u[[0]], pinion.v[[0]])
         self._pin_sign = float(np.sign(np.cross(Su, Sv)[0] @ pinion.normal[0, 0]))
         # tributary parameter box of every node: halfway to the neighbours (the grid edge at ends)
-        self._u_lo, self._u_hi = _tributary(pinion.u)
-        self._v_lo, self._v_hi = _tributary(pinion.v)
+        self._u_lo, self._u_hi = tributary_interval(pinion.u)
+        self._v_lo, self._v_hi = tributary_interval(pinion.v)
         mid = tuple(s // 2 for s in gear.shape)
         self._gear_mid_angle = float(np.arctan2(-gear.position[mid][0], gear.position[mid][1]))
         self._guess: dict = {}  # (pinion tooth, gear tooth) -> gear parameters of the last projection
@@ -555,6 +559,15 @@ class PairGeometry:
     @property
     def n_nodes(self) -> int:
         return self.P_body.shape[0]
+
+    def cell_extent(self) -> tuple[float, float]:
+        """Largest physical extent of a cell box along u and along v (m); a sheared box reaches
+        |shear| · Δv_param · |∂r/∂u| farther along u at its corners."""
+        du = 2.0 * float(np.max(self.half_du))
+        if self.shear:
+            ru = np.linalg.norm(np.gradient(self.pinion.position, self.pinion.u, axis=0), axis=-1)
+            du += abs(self.shear) * float(np.max(self._v_hi - self._v_lo)) * float(np.max(ru))
+        return du, 2.0 * float(np.max(self.half_dv))
 
     def gear_tooth_for(self, pinion_tooth: int, phi1: float, phi2: float) -> int:
         """Index of the gear tooth facing pinion tooth ``pinion_tooth`` (nearest by angle about
@@ -639,7 +652,8 @@ class PairGeometry:
     def refine_cells(self, gap: PairGap, nodes, phi1: float, phi2: float, sub=(7, 3)) -> None:
         """Replace the node gaps of ``nodes`` by the smallest gap over each node's cell, in place.
 
-        The cell of a node is its tributary box in (u, v) (halfway to the neighbours). It is
+        The cell of a node is its tributary box in (u, v) (halfway to the neighbours), sheared
+        by u → u + shear (v − v_node) when :attr:`shear` is set (clipped to the flank). It is
         sampled on a sub[0] × sub[1] tensor grid of the pinion spline surface (points and
         normals n = ±S_u × S_v/|·|), every sample is projected on the gear flank, and the
         best sample is refined to the vertex of the parabola along u through it and its two
@@ -658,6 +672,9 @@ class PairGeometry:
         U = self._u_lo[iu][:, None, None] + (self._u_hi - self._u_lo)[iu][:, None, None] * tu[None, :, None]
         V = self._v_lo[iv][:, None, None] + (self._v_hi - self._v_lo)[iv][:, None, None] * tv[None, None, :]
         U, V = np.broadcast_arrays(U, V)
+        if self.shear:
+            U = np.clip(U + self.shear * (V - np.asarray(self.pinion.v, float)[iv][:, None, None]),
+                        self.pinion.u[0], self.pinion.u[-1])
         shape = U.shape
         S, Su, Sv = self.pin_surface.evaluate(U.ravel(), V.ravel())
         nb = np.cross(Su, Sv) * self._pin_sign
@@ -811,6 +828,54 @@ class PairGeometry:
             a = int(np.argmin(clos))
             clos[a] = closure(a)
         raise RuntimeError(f"rigid contact at pinion angle {phi1:.6g} rad did not converge")
+
+
+def contact_line_slope(geo: PairGeometry, phis=None, phi2_ref: float = 0.0, band: float = 1e-5) -> float:
+    """Slope du/dv of the instantaneous contact line on the pinion flank, in its (u, v)
+    parameters (1/m for u a depth fraction and v in m).
+
+    At each pinion angle of ``phis`` (rad; default 13 over ± one pinion pitch): the rigid contact
+    of tooth 0 (:meth:`PairGeometry.rigid_gear_angle` from the gear angle φ2,ref + (z1/z2) φ1);
+    per face column v_j the u of the smallest node gap (vertex of the parabola through it and its
+    neighbours), on the columns whose smallest gap is within ``band`` (m) of the flank's; a
+    least-squares line u*(v). Returns the median slope over the angles. Aligning the cells' long
+    sides with it keeps their narrow side across the contact line (docs/ltca_hypoid.md, *Cells
+    along the contact line*). Raises ``ValueError`` when no angle gives an interior line."""
+    u = np.asarray(geo.pinion.u, float)
+    v = np.asarray(geo.pinion.v, float)
+    z1, z2 = geo.pin_place.z, geo.gear_place.z
+    if phis is None:
+        phis = np.linspace(-2.0 * np.pi / z1, 2.0 * np.pi / z1, 13)
+    slopes = []
+    for phi1 in phis:
+        try:
+            _, gaps = geo.rigid_gear_angle([0], float(phi1), phi2_ref + z1 / z2 * float(phi1))
+        except RuntimeError:
+            continue
+        s = gaps[0].s.reshape(geo.pinion.shape)
+        fin = np.isfinite(s)
+        if not fin.any():
+            continue
+        s_min = float(np.min(s[fin]))
+        pts = []
+        for j in range(v.size):
+            col = s[:, j]
+            if not np.isfinite(col).any() or np.nanmin(col) > s_min + band:
+                continue
+            i = int(np.nanargmin(col))
+            if not (0 < i < u.size - 1 and np.isfinite(col[i - 1]) and np.isfinite(col[i + 1])):
+                continue
+            curv = col[i - 1] + col[i + 1] - 2.0 * col[i]
+            t = 0.5 * (col[i - 1] - col[i + 1]) / curv if curv > 0 else 0.0
+            pts.append((v[j], u[i] + t * (u[i + 1] - u[i] if t >= 0 else u[i] - u[i - 1])))
+        if len(pts) >= 3:
+            pv, pu = np.array(pts).T
+            slopes.append(float(np.polyfit(pv, pu, 1)[0]))
+    geo.forget_warm_start()
+    if not slopes:
+        raise ValueError("contact_line_slope: no pinion angle gives a contact line inside the flank "
+                         "to align the contact cells with")
+    return float(np.median(slopes))
 
 
 def closure_field(s: np.ndarray, h: np.ndarray) -> np.ndarray:

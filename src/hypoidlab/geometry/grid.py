@@ -88,6 +88,14 @@ def rotation_matrix(angle: float, axis: str = "z") -> np.ndarray:
     return rot
 
 
+def tributary_interval(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper ends of each grid parameter's tributary interval (halfway to the
+    neighbours, the grid's own ends at the edges)."""
+    x = np.asarray(x, float)
+    mid = 0.5 * (x[1:] + x[:-1])
+    return np.concatenate([[x[0]], mid]), np.concatenate([mid, [x[-1]]])
+
+
 def tributary_area(position: np.ndarray) -> np.ndarray:
     """Area assigned to each node of a structured surface grid (m²).
 

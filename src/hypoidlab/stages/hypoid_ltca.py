@@ -109,7 +109,7 @@ def boundary_from(surfaces_ds, pair, side: str):
 def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
     from ..contact.boussinesq import flank_influence
     from ..contact.hypoid_ltca import HypoidLTCAModel
-    from ..contact.separation import FlankSurface, PairGeometry
+    from ..contact.separation import FlankSurface, PairGeometry, contact_line_slope
 
     side = params["side"]
     z1, z2 = int(surfaces_ds.attrs["z1"]), int(surfaces_ds.attrs["z2"])
@@ -121,8 +121,11 @@ def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
     # contact_refinement; the bulk FE compliance stays on the grid's nodes and is interpolated
     # bilinearly at the cells
     cells = FlankSurface(gp).resample(params["contact_refinement"])
-    geo = PairGeometry(cells, gg, pp, pg)
-    contact = flank_influence(cells, E, nu, E, nu, near=params["contact_near"])
+    shear = params["contact_cell_shear"]
+    if shear == "auto":  # the cells' long sides along the contact line, from the rigid TCA
+        shear = contact_line_slope(PairGeometry(cells, gg, pp, pg))
+    geo = PairGeometry(cells, gg, pp, pg, shear=float(shear))
+    contact = flank_influence(cells, E, nu, E, nu, near=params["contact_near"], shear=geo.shear)
     model = HypoidLTCAModel(geo, cp, cg, contact, n_pairs=params["n_pairs"], phi2_ref=0.0,
                             cutoff=params["separation_cutoff"])
     fe = {"pinion_fe_dof": int(vp.attrs.get("dof", 0)), "gear_fe_dof": int(vg.attrs.get("dof", 0))}
@@ -248,7 +251,8 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
     f_u = round((cells.u.size - 1) / max(model.cp.u.size - 1, 1))
     f_v = round((cells.v.size - 1) / max(model.cp.v.size - 1, 1))
     pu = (cells.u, dict(pu.attrs, contact_refinement=f_u))
-    pv = (cells.v, dict(pv.attrs, contact_refinement=f_v))
+    pv = (cells.v, dict(pv.attrs, contact_refinement=f_v, contact_cell_shear=model.geo.shear,
+                        contact_cell_shear_units="1/m (du/dv of the cells' long sides)"))
     ds = ds.assign_coords(
         pair=("pair", np.arange(rr.pair_force.shape[-1]), {"units": "1", "long_name": "tracked tooth pair"}),
         edge=("edge", np.array(EDGES), {"units": "1", "long_name": "flank edge"}),
