@@ -128,8 +128,9 @@ hypoid:
     # +33 %; [2, 2] would halve the error but costs 14 s per load case against the 10 s target
     # (docs/ltca_hypoid.md, "Grid convergence")
     contact_refinement: [2, 1]
-    # 0: the grid's tributary boxes; "auto": cells sheared along the contact line (stiffer
-    # convergence, weaker light-load CED check; docs/ltca_hypoid.md, "Cells along the contact line")
+    # 0: the grid's tributary boxes; "auto": cells sheared along the contact line (TVMS 2-8 %
+    # nearer the zero-cell limit, weaker light-load CED check; docs/ltca_hypoid.md, "Cells along
+    # the contact line")
     contact_cell_shear: 0
     contact_near: 3
     single_pair: false
