@@ -139,6 +139,30 @@ def test_cells_along_the_contact_line_converge_faster(study):
         assert np.all(np.abs(aligned - fine) < np.abs(boxes - fine))
 
 
+def test_unmeasurable_cell_shear_names_the_key(study, monkeypatch):
+    """When ``auto`` finds no contact line the stage stops with the key and the remedy, before any
+    LTCA work (not with a traceback from the slope fit)."""
+    from hypoidlab.config import ConfigError, validate
+    from hypoidlab.contact import separation
+    from hypoidlab.io import read_artefact
+    from hypoidlab.stages.hypoid_ltca import build_model
+
+    def no_line(*args, **kwargs):
+        raise ValueError("contact_line_slope: no pinion angle gives a contact line inside the flank")
+
+    monkeypatch.setattr(separation, "contact_line_slope", no_line)
+    work, _ = study
+    out = work / QUICK_RESULTS / "hypoid"
+    params = validate(yaml.safe_load((work / "config" / "quick.yaml").read_text())["hypoid"]["ltca"],
+                      "hypoid_ltca")
+    blank = read_artefact(out / "blank.nc")
+    with pytest.raises(ConfigError, match=r"hypoid.ltca.contact_cell_shear: 'auto' cannot be measured .*"
+                                          r"give the slope du/dv in 1/m, or 0"):
+        build_model(read_artefact(out / "surfaces.nc"), read_artefact(out / "compliance_pinion.nc"),
+                    read_artefact(out / "compliance_gear.nc"), float(blank["youngs_modulus"]),
+                    float(blank["poisson_ratio"]), dict(params, contact_cell_shear="auto"))
+
+
 def test_the_chain_runs_on_a_second_gear(study):
     """Changing only ``hypoid.case`` (here the ISO 23509 F.3 hypoid, z = 13/42, a = 15 mm, no
     design targets) builds blank, settings, surfaces, TCA, both FE compliances and the LTCA of

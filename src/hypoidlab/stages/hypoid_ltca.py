@@ -107,6 +107,7 @@ def boundary_from(surfaces_ds, pair, side: str):
 
 
 def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
+    from ..config import ConfigError
     from ..contact.boussinesq import flank_influence
     from ..contact.hypoid_ltca import HypoidLTCAModel
     from ..contact.separation import FlankSurface, PairGeometry, contact_line_slope
@@ -123,7 +124,11 @@ def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
     cells = FlankSurface(gp).resample(params["contact_refinement"])
     shear = params["contact_cell_shear"]
     if shear == "auto":  # the cells' long sides along the contact line, from the rigid TCA
-        shear = contact_line_slope(PairGeometry(cells, gg, pp, pg))
+        try:
+            shear = contact_line_slope(PairGeometry(cells, gg, pp, pg))
+        except ValueError as exc:
+            raise ConfigError(f"hypoid.ltca.contact_cell_shear: 'auto' cannot be measured ({exc}); "
+                              f"give the slope du/dv in 1/m, or 0 for the grid's boxes") from exc
     geo = PairGeometry(cells, gg, pp, pg, shear=float(shear))
     contact = flank_influence(cells, E, nu, E, nu, near=params["contact_near"], shear=geo.shear)
     model = HypoidLTCAModel(geo, cp, cg, contact, n_pairs=params["n_pairs"], phi2_ref=0.0,
