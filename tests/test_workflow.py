@@ -80,23 +80,30 @@ def test_quick_study_produces_every_stage(study):
 
 
 
-def test_hypoid_tangent_stiffness_is_d_emf_d_ced(study):
-    """On the real (quick) hypoid chain the equivalent meshing point moves with the load, and λ_g
-    with it: the stored tangent equals the centred difference of emf over ced at T(1 ± 1e-4),
-    which the fixed-λ_g form (dT/dθ)/λ_g² misses by percents."""
+def _quick_ltca_inputs(study):
+    """The quick chain's hypoid LTCA parameters and the inputs of ``build_model`` after them."""
     from hypoidlab.config import validate
-    from hypoidlab.contact.hypoid_ltca import run_hypoid_ltca
     from hypoidlab.io import read_artefact
-    from hypoidlab.stages.hypoid_ltca import build_model
 
     work, _ = study
     out = work / QUICK_RESULTS / "hypoid"
     params = validate(yaml.safe_load((work / "config" / "quick.yaml").read_text())["hypoid"]["ltca"],
                       "hypoid_ltca")
     blank = read_artefact(out / "blank.nc")
-    model, _ = build_model(read_artefact(out / "surfaces.nc"), read_artefact(out / "compliance_pinion.nc"),
-                           read_artefact(out / "compliance_gear.nc"), float(blank["youngs_modulus"]),
-                           float(blank["poisson_ratio"]), params)
+    return params, (read_artefact(out / "surfaces.nc"), read_artefact(out / "compliance_pinion.nc"),
+                    read_artefact(out / "compliance_gear.nc"), float(blank["youngs_modulus"]),
+                    float(blank["poisson_ratio"]))
+
+
+def test_hypoid_tangent_stiffness_is_d_emf_d_ced(study):
+    """On the real (quick) hypoid chain the equivalent meshing point moves with the load, and λ_g
+    with it: the stored tangent equals the centred difference of emf over ced at T(1 ± 1e-4),
+    which the fixed-λ_g form (dT/dθ)/λ_g² misses by percents."""
+    from hypoidlab.contact.hypoid_ltca import run_hypoid_ltca
+    from hypoidlab.stages.hypoid_ltca import build_model
+
+    params, inputs = _quick_ltca_inputs(study)
+    model, _ = build_model(*inputs, params)
     T, eps, n = 500.0, 1e-4, params["n_roll"]
     res = run_hypoid_ltca(model, [T], n).roll
     fd = run_hypoid_ltca(model, [T * (1 - eps), T * (1 + eps)], n, phi_centre=res.phi_centre).roll
@@ -112,19 +119,10 @@ def test_cells_along_the_contact_line_converge_faster(study):
     directions than the grid's own boxes do, at one and at two cells per grid cell (the cell-size
     error falls with the cells' width across the line, docs/ltca_hypoid.md); the slope is that of
     the study pair's contact line (measured 44.9 … 47.6 1/m on these grids, 48.6 on the study's)."""
-    from hypoidlab.config import validate
     from hypoidlab.contact.hypoid_ltca import run_hypoid_ltca
-    from hypoidlab.io import read_artefact
     from hypoidlab.stages.hypoid_ltca import build_model
 
-    work, _ = study
-    out = work / QUICK_RESULTS / "hypoid"
-    params = validate(yaml.safe_load((work / "config" / "quick.yaml").read_text())["hypoid"]["ltca"],
-                      "hypoid_ltca")
-    blank = read_artefact(out / "blank.nc")
-    inputs = (read_artefact(out / "surfaces.nc"), read_artefact(out / "compliance_pinion.nc"),
-              read_artefact(out / "compliance_gear.nc"), float(blank["youngs_modulus"]),
-              float(blank["poisson_ratio"]))
+    params, inputs = _quick_ltca_inputs(study)
     loads = [100.0, 2000.0]
 
     def tvms(shear, f):
@@ -142,25 +140,18 @@ def test_cells_along_the_contact_line_converge_faster(study):
 def test_unmeasurable_cell_shear_names_the_key(study, monkeypatch):
     """When ``auto`` finds no contact line the stage stops with the key and the remedy, before any
     LTCA work (not with a traceback from the slope fit)."""
-    from hypoidlab.config import ConfigError, validate
+    from hypoidlab.config import ConfigError
     from hypoidlab.contact import separation
-    from hypoidlab.io import read_artefact
     from hypoidlab.stages.hypoid_ltca import build_model
 
     def no_line(*args, **kwargs):
         raise ValueError("contact_line_slope: no pinion angle gives a contact line inside the flank")
 
     monkeypatch.setattr(separation, "contact_line_slope", no_line)
-    work, _ = study
-    out = work / QUICK_RESULTS / "hypoid"
-    params = validate(yaml.safe_load((work / "config" / "quick.yaml").read_text())["hypoid"]["ltca"],
-                      "hypoid_ltca")
-    blank = read_artefact(out / "blank.nc")
+    params, inputs = _quick_ltca_inputs(study)
     with pytest.raises(ConfigError, match=r"hypoid.ltca.contact_cell_shear: 'auto' cannot be measured .*"
                                           r"give the slope du/dv in 1/m, or 0"):
-        build_model(read_artefact(out / "surfaces.nc"), read_artefact(out / "compliance_pinion.nc"),
-                    read_artefact(out / "compliance_gear.nc"), float(blank["youngs_modulus"]),
-                    float(blank["poisson_ratio"]), dict(params, contact_cell_shear="auto"))
+        build_model(*inputs, dict(params, contact_cell_shear="auto"))
 
 
 def test_the_chain_runs_on_a_second_gear(study):
