@@ -72,9 +72,9 @@ def main(argv=None):
     from hypoidlab.config import validate
     from hypoidlab.contact.boussinesq import flank_influence
     from hypoidlab.contact.hypoid_ltca import HypoidLTCAModel, run_hypoid_ltca
-    from hypoidlab.contact.separation import FlankSurface, PairGeometry, contact_line_slope
+    from hypoidlab.contact.separation import FlankSurface, PairGeometry
     from hypoidlab.io import read_artefact
-    from hypoidlab.stages.hypoid_ltca import grid_of, member_compliance, placement_of
+    from hypoidlab.stages.hypoid_ltca import cell_shear, grid_of, member_compliance, placement_of
 
     fe = validate(yaml.safe_load(open(args.fe))["hypoid"]["fe"], "hypoid_fe")
     lt = validate(yaml.safe_load(open(args.ltca))["hypoid"]["ltca"], "hypoid_ltca")
@@ -115,9 +115,8 @@ def main(argv=None):
     gp, gg = grid_of(surfaces, "pinion", side), grid_of(surfaces, "gear", side)
     cells = FlankSurface(gp).resample(lt["contact_refinement"])  # as the stage: contact cells
     places = placement_of(surfaces, "pinion", side, z1), placement_of(surfaces, "gear", side, z2)
-    shear = lt["contact_cell_shear"]
     t0 = time.perf_counter()
-    shear = contact_line_slope(PairGeometry(cells, gg, *places)) if shear == "auto" else float(shear)
+    shear = cell_shear(lt["contact_cell_shear"], cells, gg, *places)
     out.update(contact_cell_shear=shear, contact_cell_shear_time_s=time.perf_counter() - t0)
     geo = PairGeometry(cells, gg, *places, shear=shear)
     E, nu = float(blank["youngs_modulus"]), float(blank["poisson_ratio"])

@@ -588,18 +588,10 @@ def _sheared_parameters(gp: FlankGrid, k: float, margin: float) -> FlankGrid:
     ``margin`` at both ends: the same surface, its straight contact lines (u = const) run along
     du'/dv = −k on the new grid."""
     from hypoidlab.contact.separation import FlankSurface
-    from hypoidlab.geometry.grid import principal_curvatures, tributary_area
 
     u = np.linspace(gp.u[0] + margin, gp.u[-1] - margin, gp.u.size)
     U = u[:, None] + k * gp.v[None, :]
-    V = np.broadcast_to(gp.v[None, :], U.shape)
-    S, Su, Sv = FlankSurface(gp).evaluate(U, V)
-    n = np.cross(Su, Sv)
-    n /= np.linalg.norm(n, axis=-1, keepdims=True)
-    n *= np.sign(n.reshape(-1, 3)[0] @ gp.normal[0, 0])
-    pos, nrm = S.reshape(*U.shape, 3), n.reshape(*U.shape, 3)
-    k1, k2 = principal_curvatures(pos, nrm, u, gp.v)
-    return FlankGrid(pos, nrm, tributary_area(pos), k1, k2, u, gp.v, gp.member, gp.side)
+    return FlankSurface(gp).grid_at(U, np.broadcast_to(gp.v[None, :], U.shape), u, gp.v)
 
 
 @pytest.mark.parametrize("k", [0.0, 6.0])

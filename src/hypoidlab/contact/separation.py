@@ -392,12 +392,19 @@ class FlankSurface:
             return np.concatenate([(x[:-1, None] + t[None] * np.diff(x)[:, None]).ravel(), x[-1:]])
 
         u, v = split(np.asarray(g.u, float), fu), split(np.asarray(g.v, float), fv)
-        U, V = np.meshgrid(u, v, indexing="ij")
+        return self.grid_at(*np.meshgrid(u, v, indexing="ij"), u, v)
+
+    def grid_at(self, U, V, u, v) -> FlankGrid:
+        """A flank grid of this surface at the parameters (U, V) (arrays (nu, nv)), labelled by
+        the grid axes ``u`` (nu,) and ``v`` (nv,): points from the spline, unit normals
+        ±S_u × S_v oriented as the source grid's, tributary areas and principal curvatures."""
+        g = self.grid
         S, Su, Sv = self.evaluate(U, V)
         n = np.cross(Su, Sv)
         n /= np.linalg.norm(n, axis=-1, keepdims=True)
         sign = np.sign(np.cross(*self.evaluate(g.u[:1], g.v[:1])[1:])[0] @ g.normal[0, 0])
-        pos, nrm = S.reshape(u.size, v.size, 3), (sign * n).reshape(u.size, v.size, 3)
+        shape = (np.size(u), np.size(v), 3)
+        pos, nrm = S.reshape(shape), (sign * n).reshape(shape)
         k1, k2 = principal_curvatures(pos, nrm, u, v)
         return FlankGrid(pos, nrm, tributary_area(pos), k1, k2, u, v, g.member, g.side)
 

@@ -106,11 +106,27 @@ def boundary_from(surfaces_ds, pair, side: str):
     return FlankBoundary(real)
 
 
-def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
+def cell_shear(value, cells, gear_grid, pinion_place, gear_place) -> float:
+    """The contact cells' shear du/dv (1/m) for ``hypoid.ltca.contact_cell_shear``: the number
+    itself, or for ``auto`` the slope of the contact line from the rigid TCA
+    (:func:`~hypoidlab.contact.separation.contact_line_slope`); a line that cannot be measured
+    stops with the key and the remedy."""
     from ..config import ConfigError
+    from ..contact.separation import PairGeometry, contact_line_slope
+
+    if value != "auto":
+        return float(value)
+    try:
+        return contact_line_slope(PairGeometry(cells, gear_grid, pinion_place, gear_place))
+    except ValueError as exc:
+        raise ConfigError(f"hypoid.ltca.contact_cell_shear: 'auto' cannot be measured ({exc}); "
+                          f"give the slope du/dv in 1/m, or 0 for the grid's boxes") from exc
+
+
+def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
     from ..contact.boussinesq import flank_influence
     from ..contact.hypoid_ltca import HypoidLTCAModel
-    from ..contact.separation import FlankSurface, PairGeometry, contact_line_slope
+    from ..contact.separation import FlankSurface, PairGeometry
 
     side = params["side"]
     z1, z2 = int(surfaces_ds.attrs["z1"]), int(surfaces_ds.attrs["z2"])
@@ -122,14 +138,7 @@ def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
     # contact_refinement; the bulk FE compliance stays on the grid's nodes and is interpolated
     # bilinearly at the cells
     cells = FlankSurface(gp).resample(params["contact_refinement"])
-    shear = params["contact_cell_shear"]
-    if shear == "auto":  # the cells' long sides along the contact line, from the rigid TCA
-        try:
-            shear = contact_line_slope(PairGeometry(cells, gg, pp, pg))
-        except ValueError as exc:
-            raise ConfigError(f"hypoid.ltca.contact_cell_shear: 'auto' cannot be measured ({exc}); "
-                              f"give the slope du/dv in 1/m, or 0 for the grid's boxes") from exc
-    geo = PairGeometry(cells, gg, pp, pg, shear=float(shear))
+    geo = PairGeometry(cells, gg, pp, pg, shear=cell_shear(params["contact_cell_shear"], cells, gg, pp, pg))
     contact = flank_influence(cells, E, nu, E, nu, near=params["contact_near"], shear=geo.shear)
     model = HypoidLTCAModel(geo, cp, cg, contact, n_pairs=params["n_pairs"], phi2_ref=0.0,
                             cutoff=params["separation_cutoff"])
