@@ -104,6 +104,56 @@ def test_winkler_springs(pair):
     assert n_pairs_loaded == {1, 2}
 
 
+def test_edge_contact_gap_is_the_distance_of_the_edge():
+    """A pinion cylinder (radius R about z) against a gear plane that leans toward it and ends at
+    its tip edge (x_e, y_e) before its closest approach: the edge is the closest point, and where a
+    pinion normal line passes beyond it the gap is the edge line's distance from the cylinder,
+    hypot(x_e, y_e) − R, for nodes and refined cells alike, with the edge point as contact point
+    and the cylinder's normal at its foot. (Measured along the node's own normal it came out short
+    by ≈ R δψ²/2, δψ the node's angle past the edge: 1.5 nm here, 5 µm on the quick grids of the
+    ISO 23509 F.3 hypoid.)"""
+    from hypoidlab.contact.separation import MemberPlacement
+
+    R, x_e, y_e, lean = 0.02, 0.002, 0.02001, 0.2
+    psi, z = np.linspace(-0.2, 0.2, 41), np.linspace(-0.005, 0.005, 5)
+    P, Z = np.meshgrid(psi, z, indexing="ij")
+    nrm = np.stack([np.sin(P), np.cos(P), 0 * P], -1)
+    pin = R * nrm + np.stack([0 * P, 0 * P, Z], -1)
+    x, zg = np.linspace(-0.006, x_e, 31), np.linspace(-0.01, 0.01, 9)
+    X, ZG = np.meshgrid(x, zg, indexing="ij")
+    gear = np.stack([X, y_e - lean * (X - x_e), ZG], -1)
+    flat = np.zeros(X.shape)
+    gp = FlankGrid(pin, nrm, tributary_area(pin), np.full(P.shape, -1 / R), 0 * P, psi, z)
+    n_plane = -np.array([lean, 1.0, 0.0]) / np.hypot(lean, 1.0)
+    gg = FlankGrid(gear, np.tile(n_plane, (*X.shape, 1)), tributary_area(gear), flat, flat, x, zg)
+    place = MemberPlacement(np.array([0.0, 0.0, 1.0]), np.zeros(3), np.eye(3), 1000)
+    geo = PairGeometry(gp, gg, place, place)
+    exact = np.hypot(x_e, y_e) - R
+    psi_e = np.arctan2(x_e, y_e)
+    gap = geo.pair_gap(0, 0.0, 0.0, gear_tooth=0)
+    # inside: along the normal to the plane −n_plane·X = −n_plane·(x_e, y_e, 0)
+    m = nrm.reshape(-1, 3)
+    plane = (n_plane @ [x_e, y_e, 0.0] - R * (m @ n_plane)) / (m @ n_plane)
+    inside = np.repeat(psi < psi_e, z.size)
+    np.testing.assert_allclose(gap.s[inside], plane[inside], rtol=1e-9)
+    assert np.all(plane[inside] > exact)  # the edge is the closest point
+    assert gap.edge.sum() == z.size  # the first row of nodes past the edge
+    np.testing.assert_allclose(gap.s[gap.edge], exact, rtol=1e-8)
+    naive = np.repeat(x_e * np.sin(psi) + y_e * np.cos(psi) - R, z.size)[gap.edge]
+    assert np.all(exact - naive > 1e-9)  # the error of the gap along the node's own normal
+    np.testing.assert_allclose(gap.point[gap.edge][:, :2], np.tile([x_e, y_e], (z.size, 1)), atol=1e-12)
+    np.testing.assert_allclose(gap.normal[gap.edge], np.tile([np.sin(psi_e), np.cos(psi_e), 0.0],
+                                                             (z.size, 1)), atol=1e-9)
+    # cells (7 × 3 samples each): those that reach the edge stand for the edge point
+    nodes = np.flatnonzero(np.isfinite(gap.s))
+    geo.refine_cells(gap, nodes, 0.0, 0.0)
+    row = np.abs(psi - psi_e) < 0.5 * (psi[1] - psi[0])
+    at_edge = np.repeat(row, z.size)
+    np.testing.assert_allclose(gap.s[at_edge], exact, rtol=1e-8)
+    np.testing.assert_allclose(gap.point[at_edge][:, :2], np.tile([x_e, y_e], (z.size, 1)), atol=1e-12)
+    assert np.all(gap.s[np.isfinite(gap.s)] >= exact * (1 - 1e-8))
+
+
 def test_hertz_line_contact():
     """Cylinder on a plane, half-space cells only (uniform h = 1 m): the contact half-width and the
     peak pressure at mid length match Hertz (Johnson 1985, eq. 4.43) within a cell and 6 %."""

@@ -23,7 +23,11 @@ edge curve along n and a tangential residual d. If that edge is a real edge of t
 of a flank that continues) and d lies within the node's own cell footprint (half the node
 spacing along each grid direction), the node is kept as an *edge contact* (the mating tip edge
 pressing on the pinion flank, e.g. before the theoretical start of contact); otherwise it cannot
-touch and its gap is +inf. Where that edge is a truncation, the gap to it is kept apart
+touch and its gap is +inf. An edge contact's gap is the signed distance of that gear edge point
+from the pinion surface, along the pinion normal at its foot point (the closest point of the
+pinion spline), and the edge point is its contact point: the gap along the node's own normal
+would understate it by about κ d²/2 (κ the pinion's normal curvature along d), 5 µm on 11 × 15
+grids of the ISO 23509 F.3 pair. Where that edge is a truncation, the gap to it is kept apart
 (``PairGap.beyond``): the flank continues there unmodelled, and the LTCA stops, naming position,
 load and edge, if such a node would close under load (never a silent clip).
 
@@ -408,6 +412,33 @@ class FlankSurface:
         k1, k2 = principal_curvatures(pos, nrm, u, v)
         return FlankGrid(pos, nrm, tributary_area(pos), k1, k2, u, v, g.member, g.side)
 
+    def foot(self, points, u0, v0, max_iter: int = 20, tol: float = 1e-13):
+        """Closest points of the surface to ``points`` (this surface's body frame): parameters
+        (u, v), points S and unit normals S_u × S_v/|·| (orientation of the parametrisation).
+        Gauss–Newton on |S(u, v) − Q|² from (u0, v0), the parameters kept inside the grid's box
+        (a point beyond the flank gets its nearest boundary point); it converges fast for points
+        within micrometres of the surface, as the edge points of :class:`PairGeometry` are."""
+        Q = np.asarray(points, float).reshape(-1, 3)
+        (ulo, uhi), (vlo, vhi) = self.u_range, self.v_range
+        u = np.clip(np.asarray(u0, float).ravel().copy(), ulo, uhi)
+        v = np.clip(np.asarray(v0, float).ravel().copy(), vlo, vhi)
+        tol_u, tol_v = (uhi - ulo) * 1e-11 + tol, (vhi - vlo) * 1e-11 + tol
+        S, Su, Sv = self.evaluate(u, v)
+        for _ in range(max_iter):
+            r = Q - S
+            a, b, c = (Su * Su).sum(-1), (Su * Sv).sum(-1), (Sv * Sv).sum(-1)
+            ru, rv = (r * Su).sum(-1), (r * Sv).sum(-1)
+            det = a * c - b * b
+            u_new = np.clip(u + (c * ru - b * rv) / det, ulo, uhi)
+            v_new = np.clip(v + (a * rv - b * ru) / det, vlo, vhi)
+            done = bool(np.all((np.abs(u_new - u) <= tol_u) & (np.abs(v_new - v) <= tol_v)))
+            u, v = u_new, v_new
+            S, Su, Sv = self.evaluate(u, v)
+            if done:
+                break
+        n = np.cross(Su, Sv)
+        return u, v, S, n / np.linalg.norm(n, axis=-1, keepdims=True)
+
     def nearest_parameters(self, points):
         """(u, v) of the grid node nearest to each point (initial guess of the projection)."""
         _, idx = self._tree.query(points)
@@ -626,14 +657,27 @@ class PairGeometry:
         near = ~interior & (d_u <= half_du + tol) & (d_v <= half_dv + tol)
         real, truncated = self._edge_kind(u, v)
         edge = near & real
+        point = P + np.where(interior, t, 0.0)[:, None] * n
+        if np.any(near):  # the gap to the gear edge point, from its foot on the pinion surface
+            iu, iv = np.divmod(np.arange(self.n_nodes)[sel][near], self.pinion.shape[1])
+            t[near], point[near], n[near] = self._edge_gaps(pinion_tooth, gear_tooth, phi1, phi2, u[near],
+                                                            v[near], self.pinion.u[iu], self.pinion.v[iv])
         s = np.where(interior | edge, t, np.inf)
         beyond = np.where(near & truncated, t, np.inf)
-        # the contact point stands on the pinion normal line (for an edge contact the tangential
-        # offset, less than half a cell, is a discretisation error of where the force acts)
-        point = P + np.where(np.isfinite(s), t, 0.0)[:, None] * n
         a2, o2 = self.gear_place.axis, self.gear_place.centre
         h = np.einsum("ij,ij->i", np.cross(a2, point - o2), n)
         return s, point, n, h, u, v, edge, beyond
+
+    def _edge_gaps(self, pinion_tooth: int, gear_tooth: int, phi1: float, phi2: float, ug, vg, u0, v0):
+        """(gap, contact point, pinion normal; fixed frame) of gear edge points S_g(ug, vg) against
+        the pinion flank: the foot F of each edge point Q on the pinion spline (from the pinion
+        parameters (u0, v0)), the pinion normal n there and the gap (Q − F)·n."""
+        Qf = self.gear_place.to_fixed(self.surface.evaluate(ug, vg)[0], phi2, gear_tooth)
+        Qb = self.pin_place.to_body(Qf, phi1, pinion_tooth)
+        _, _, F, nb = self.pin_surface.foot(Qb, u0, v0)
+        nb *= self._pin_sign
+        return (np.einsum("ij,ij->i", Qb - F, nb), Qf,
+                self.pin_place.to_fixed(nb, phi1, pinion_tooth, vector=True))
 
     def _edges_at(self, u, v) -> dict[str, np.ndarray]:
         """Masks of the gear grid edges (u_min, u_max, v_min, v_max) that (u, v) lies on."""
@@ -662,12 +706,15 @@ class PairGeometry:
         The cell of a node is its tributary box in (u, v) (halfway to the neighbours), sheared
         by u → u + shear (v − v_node) when :attr:`shear` is set (clipped to the flank). It is
         sampled on a sub[0] × sub[1] tensor grid of the pinion spline surface (points and
-        normals n = ±S_u × S_v/|·|), every sample is projected on the gear flank, and the
-        best sample is refined to the vertex of the parabola along u through it and its two
-        neighbours (projected again). The cell then stands for its closest point: gap, contact
-        point, normal, moment arm and mapped gear parameters are those of that point. A cell
-        model with node gaps would miss contact lines that pass between nodes by up to Δ²/(8 R')
-        (Δ node spacing, R' relative radius of curvature), micrometres for practical grids."""
+        normals n = ±S_u × S_v/|·|), every sample is projected on the gear flank (a sample whose
+        normal line leaves it across a real edge within its sub-cell: the gap and contact point of
+        that edge point, as for nodes, module docstring), and the best interior sample is refined
+        to the vertex of the parabola along u through it and its two neighbours (projected
+        again). The cell then stands for its closest point: gap, contact point, normal, moment
+        arm and mapped gear parameters are those of that point (those of the node where the node
+        is closer: a half box at the grid edge does not sample it). A cell model with node gaps
+        would miss contact lines that pass between nodes by up to Δ²/(8 R') (Δ node spacing, R'
+        relative radius of curvature), micrometres for practical grids."""
         nodes = np.asarray(nodes, int)
         if nodes.size == 0:
             return
@@ -700,6 +747,11 @@ class PairGeometry:
         # edge samples: allow the tangential offset of the sample's own sub-cell
         edge_ok = ~ok & (dres <= np.repeat(self.half_du[nodes], mu * mv) / mu
                          + np.repeat(self.half_dv[nodes], mu * mv) / mv) & self._edge_kind(ug, vg)[0]
+        pts = P + np.where(ok, t, 0.0)[:, None] * n  # samples' contact points (edges: the gear edge point)
+        if np.any(edge_ok):
+            t[edge_ok], pts[edge_ok], n[edge_ok] = self._edge_gaps(k, gap.gear_tooth, phi1, phi2, ug[edge_ok],
+                                                                   vg[edge_ok], U.ravel()[edge_ok],
+                                                                   V.ravel()[edge_ok])
         tt = np.where(ok | edge_ok, t, np.inf).reshape(shape)
         flat = tt.reshape(nodes.size, -1)
         smin = flat.min(axis=1)
@@ -714,7 +766,8 @@ class PairGeometry:
         bu, bv = np.divmod(best, mv)
         # parabola along u through the best sample and its neighbours (interior samples only)
         rows = np.arange(nodes.size)
-        inner = (bu > 0) & (bu < mu - 1)
+        sel = best + rows * (mu * mv)
+        inner = (bu > 0) & (bu < mu - 1) & ok[sel]
         lo = np.where(inner, tt[rows, np.clip(bu - 1, 0, mu - 1), bv], np.inf)
         hi = np.where(inner, tt[rows, np.clip(bu + 1, 0, mu - 1), bv], np.inf)
         good = inner & np.isfinite(lo) & np.isfinite(hi) & np.isfinite(smin)
@@ -722,7 +775,6 @@ class PairGeometry:
         curv = lo + hi - 2 * sm
         good &= curv > 0
         # parameters of the parabola's vertex (the best sample where the fit is not usable)
-        rows = np.arange(nodes.size)
         shift = np.where(good, 0.5 * (lo - hi) / np.where(good, curv, 1.0), 0.0)
         du_sub = (self._u_hi - self._u_lo)[iu] / mu
         u_star = U[rows, bu, bv] + np.clip(shift, -1.0, 1.0) * du_sub
@@ -732,24 +784,25 @@ class PairGeometry:
         n1 /= np.linalg.norm(n1, axis=-1, keepdims=True)
         P1 = self.pin_place.to_fixed(S1, phi1, k)
         n1 = self.pin_place.to_fixed(n1, phi1, k, vector=True)
-        sel = best + rows * (mu * mv)
         t1, ug1, vg1, res1 = self.surface.intersect(self.gear_place.to_body(P1, phi2, gap.gear_tooth),
                                                     self.gear_place.to_body(n1, phi2, gap.gear_tooth,
                                                                             vector=True), ug[sel], vg[sel],
                                                     far=self._far[nodes])
         d1 = np.linalg.norm(res1, axis=-1)
-        better = (d1 <= dres[sel] + tol[sel]) & (t1 <= smin)
+        better = good & (d1 <= dres[sel] + tol[sel]) & (t1 <= smin)
         # keep the best sample where the vertex is not better (edges, non-convex gaps)
         t_f = np.where(better, t1, smin)
-        P_f = np.where(better[:, None], P1, P[sel])
+        point = np.where(better[:, None], P1 + t1[:, None] * n1, pts[sel])
         n_f = np.where(better[:, None], n1, n[sel])
         ug_f, vg_f = np.where(better, ug1, ug[sel]), np.where(better, vg1, vg[sel])
-        fin = np.isfinite(smin)
-        point = P_f + np.where(fin, t_f, 0.0)[:, None] * n_f
         a2, o2 = self.gear_place.axis, self.gear_place.centre
         h = np.einsum("ij,ij->i", np.cross(a2, point - o2), n_f)
+        # the cell stands for its best point unless its node is closer beyond the tie tolerance (a
+        # half box at the grid edge does not sample its node)
+        with np.errstate(invalid="ignore"):
+            fin = np.isfinite(t_f) & (t_f <= gap.s[nodes] + 1e-11 + 1e-9 * np.abs(gap.s[nodes]))
         upd = nodes[fin]
-        gap.s[upd] = np.minimum(t_f[fin], gap.s[upd])
+        gap.s[upd] = t_f[fin]
         gap.point[upd] = point[fin]
         gap.normal[upd] = n_f[fin]
         gap.h[upd] = h[fin]
