@@ -184,6 +184,24 @@ def dynamics(res: Path) -> None:
                   f"points with contact loss {int((imp != 0).sum())} of {imp.size}")
 
 
+def quasi_static_te(res: Path) -> None:
+    """Peak-to-peak of the quasi-static TE δ/λ̄_g, δ = e + F_0/k at the roll positions
+    (docs/dynamics.md, *Which TE excites the mesh*): e = −λ̄_g·lte (the paper's excitation) or
+    −λ̄_g·ute, k the secant TVMS, F_0 = T/λ̄_g, λ̄_g the cycle mean; against the LTCA's loaded TE."""
+    ds = section("Quasi-static TE of the excitation variants", res / "hypoid" / "meshing.nc", "meshing")
+    if ds is None:
+        return
+    loads = ds["load"].values
+    lam = ds["lambda_gear"].values.mean(1, keepdims=True)
+    tvms = ds["tvms"].values
+    lte, ute = ds["lte"].values, ds["ute"].values[None, :]
+    print("| gear torque (N m) | " + " | ".join(f"{x:g}" for x in loads) + " |")
+    row("LTCA loaded TE (″)", np.ptp(lte, axis=1) * ARCSEC, lambda x: f"{x:.2f}")
+    for name, te in (("loaded", lte), ("unloaded", ute)):
+        delta = -lam * te + loads[:, None] / lam / tvms
+        row(f"model, e from the {name} TE (″)", np.ptp(delta / lam, axis=1) * ARCSEC, lambda x: f"{x:.2f}")
+
+
 def job_times(res: Path) -> None:
     """Wall and CPU time and sampled peak memory of every job (Snakemake's benchmark files,
     ``results/benchmarks``), summed by rule; Snakemake samples the memory every 30 s after the
@@ -227,6 +245,7 @@ def main(argv=None) -> int:
     hypoid_verify(res)
     fourier(res)
     dynamics(res)
+    quasi_static_te(res)
     job_times(res)
     return 0
 
