@@ -111,7 +111,8 @@ def test_edge_contact_gap_is_the_distance_of_the_edge():
     hypot(x_e, y_e) − R, for nodes and refined cells alike, with the edge point as contact point
     and the cylinder's normal at its foot. (Measured along the node's own normal it came out short
     by ≈ R δψ²/2, δψ the node's angle past the edge: 1.5 nm here, 5 µm on the quick grids of the
-    ISO 23509 F.3 hypoid.)"""
+    ISO 23509 F.3 hypoid.) The foot of a point beyond the flank is the closest point of its
+    boundary, also on a skewed parametrisation."""
     from hypoidlab.contact.separation import MemberPlacement
 
     R, x_e, y_e, lean = 0.02, 0.002, 0.02001, 0.2
@@ -152,6 +153,22 @@ def test_edge_contact_gap_is_the_distance_of_the_edge():
     np.testing.assert_allclose(gap.s[at_edge], exact, rtol=1e-8)
     np.testing.assert_allclose(gap.point[at_edge][:, :2], np.tile([x_e, y_e], (z.size, 1)), atol=1e-12)
     assert np.all(gap.s[np.isfinite(gap.s)] >= exact * (1 - 1e-8))
+    # feet beyond the flank: the closest point of its boundary, here on a skewed parametrisation
+    # of the cylinder (ψ = u + 2 v, z = v: S_u · S_v ≠ 0), where the Gauss–Newton step clipped into
+    # the box would stop off it
+    from scipy.optimize import minimize_scalar
+
+    from hypoidlab.contact.separation import FlankSurface
+
+    U, V = np.meshgrid(psi, z, indexing="ij")
+    skew = np.stack([R * np.sin(U + 2 * V), R * np.cos(U + 2 * V), V], -1)
+    surf = FlankSurface(FlankGrid(skew, skew * [1, 1, 0] / R, tributary_area(skew), 0 * U, 0 * U, psi, z))
+    Q = np.array([[0.021 * np.sin(0.3), 0.021 * np.cos(0.3), 0.001]])
+    fu, fv, F, _ = surf.foot(Q, [0.0], [0.0])
+    edge = minimize_scalar(lambda w: np.linalg.norm(surf.evaluate([0.2], [w])[0][0] - Q[0]),
+                           bounds=(-0.005, 0.005), method="bounded", options={"xatol": 1e-12})
+    assert fu[0] == 0.2 and fv[0] == pytest.approx(edge.x, abs=1e-9)
+    assert np.linalg.norm(F[0] - Q[0]) == pytest.approx(edge.fun, rel=1e-12)
 
 
 def test_hertz_line_contact():

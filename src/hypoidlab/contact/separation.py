@@ -245,6 +245,58 @@ def _evaluate_kernel(tu, tv, c, k, u, v):
     return S, Su, Sv
 
 
+@njit(cache=True)
+def _foot_kernel(tu, tv, c, k, Q, u0, v0, ulo, uhi, vlo, vhi, tol, max_iter):
+    """Closest points of the spline to the points Q, one at a time (:meth:`FlankSurface.foot`):
+    Gauss–Newton on |S − Q|², a parameter at its bound whose step points outward frozen for that
+    step; stops when the step moves S by ≤ ``tol`` (m). Returns u, v, S and the unit S_u × S_v."""
+    m = Q.shape[0]
+    u_out, v_out = np.empty(m), np.empty(m)
+    S_out, n_out = np.empty((m, 3)), np.empty((m, 3))
+    S, Su, Sv = np.empty(3), np.empty(3), np.empty(3)
+    work = _surface_work(k)
+    for i in range(m):
+        u = min(max(u0[i], ulo), uhi)
+        v = min(max(v0[i], vlo), vhi)
+        _surface_point(tu, tv, c, k, u, v, S, Su, Sv, work)
+        for _ in range(max_iter):
+            a = Su[0] * Su[0] + Su[1] * Su[1] + Su[2] * Su[2]
+            b = Su[0] * Sv[0] + Su[1] * Sv[1] + Su[2] * Sv[2]
+            cc = Sv[0] * Sv[0] + Sv[1] * Sv[1] + Sv[2] * Sv[2]
+            ru, rv = 0.0, 0.0
+            for d in range(3):
+                ru += (Q[i, d] - S[d]) * Su[d]
+                rv += (Q[i, d] - S[d]) * Sv[d]
+            det = a * cc - b * b
+            du, dv = (cc * ru - b * rv) / det, (a * rv - b * ru) / det
+            fu = (u <= ulo and du < 0) or (u >= uhi and du > 0)
+            fv = (v <= vlo and dv < 0) or (v >= vhi and dv > 0)
+            if fu and fv:
+                break
+            if fu:
+                du, dv = 0.0, rv / cc
+            elif fv:
+                du, dv = ru / a, 0.0
+            u_new = min(max(u + du, ulo), uhi)
+            v_new = min(max(v + dv, vlo), vhi)
+            step = 0.0
+            for d in range(3):
+                step += ((u_new - u) * Su[d] + (v_new - v) * Sv[d]) ** 2
+            u, v = u_new, v_new
+            _surface_point(tu, tv, c, k, u, v, S, Su, Sv, work)
+            if step <= tol * tol:
+                break
+        nx = Su[1] * Sv[2] - Su[2] * Sv[1]
+        ny = Su[2] * Sv[0] - Su[0] * Sv[2]
+        nz = Su[0] * Sv[1] - Su[1] * Sv[0]
+        nn = np.sqrt(nx * nx + ny * ny + nz * nz)
+        u_out[i], v_out[i] = u, v
+        for d in range(3):
+            S_out[i, d] = S[d]
+        n_out[i, 0], n_out[i, 1], n_out[i, 2] = nx / nn, ny / nn, nz / nn
+    return u_out, v_out, S_out, n_out
+
+
 #: largest ratio of successive surface steps at which the boundary iteration counts as contracting:
 #: with steps shrinking by ρ ≤ 2/3 the point still moves by at most 2 × its last step
 _CONTRACTION = 2.0 / 3.0
@@ -412,32 +464,19 @@ class FlankSurface:
         k1, k2 = principal_curvatures(pos, nrm, u, v)
         return FlankGrid(pos, nrm, tributary_area(pos), k1, k2, u, v, g.member, g.side)
 
-    def foot(self, points, u0, v0, max_iter: int = 20, tol: float = 1e-13):
+    def foot(self, points, u0, v0, max_iter: int = 50, tol: float = 1e-10):
         """Closest points of the surface to ``points`` (this surface's body frame): parameters
         (u, v), points S and unit normals S_u × S_v/|·| (orientation of the parametrisation).
-        Gauss–Newton on |S(u, v) − Q|² from (u0, v0), the parameters kept inside the grid's box
-        (a point beyond the flank gets its nearest boundary point); it converges fast for points
-        within micrometres of the surface, as the edge points of :class:`PairGeometry` are."""
-        Q = np.asarray(points, float).reshape(-1, 3)
+        Gauss–Newton on |S(u, v) − Q|² from (u0, v0), point by point in a compiled kernel (both
+        backends), the parameters kept inside the grid's box (a point beyond the flank gets its
+        nearest boundary point), until a step moves S by ≤ ``tol`` (m; the distance is stationary
+        at the foot, so its error is of the order κ tol²)."""
+        Q = np.ascontiguousarray(np.asarray(points, float).reshape(-1, 3))
         (ulo, uhi), (vlo, vhi) = self.u_range, self.v_range
-        u = np.clip(np.asarray(u0, float).ravel().copy(), ulo, uhi)
-        v = np.clip(np.asarray(v0, float).ravel().copy(), vlo, vhi)
-        tol_u, tol_v = (uhi - ulo) * 1e-11 + tol, (vhi - vlo) * 1e-11 + tol
-        S, Su, Sv = self.evaluate(u, v)
-        for _ in range(max_iter):
-            r = Q - S
-            a, b, c = (Su * Su).sum(-1), (Su * Sv).sum(-1), (Sv * Sv).sum(-1)
-            ru, rv = (r * Su).sum(-1), (r * Sv).sum(-1)
-            det = a * c - b * b
-            u_new = np.clip(u + (c * ru - b * rv) / det, ulo, uhi)
-            v_new = np.clip(v + (a * rv - b * ru) / det, vlo, vhi)
-            done = bool(np.all((np.abs(u_new - u) <= tol_u) & (np.abs(v_new - v) <= tol_v)))
-            u, v = u_new, v_new
-            S, Su, Sv = self.evaluate(u, v)
-            if done:
-                break
-        n = np.cross(Su, Sv)
-        return u, v, S, n / np.linalg.norm(n, axis=-1, keepdims=True)
+        return _foot_kernel(self._knots[0], self._knots[1], self._coef, self._degree, Q,
+                            np.ascontiguousarray(np.broadcast_to(np.asarray(u0, float), Q.shape[:1])),
+                            np.ascontiguousarray(np.broadcast_to(np.asarray(v0, float), Q.shape[:1])),
+                            ulo, uhi, vlo, vhi, float(tol), int(max_iter))
 
     def nearest_parameters(self, points):
         """(u, v) of the grid node nearest to each point (initial guess of the projection)."""
