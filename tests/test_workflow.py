@@ -1,7 +1,8 @@
 """The DAG end to end on config/quick.yaml in a temporary copy of the repository.
 
 Shows: the whole quick study runs; a second run has nothing to do; changing one LTCA parameter
-reruns the LTCA and what depends on it, and nothing upstream.
+reruns the LTCA and what depends on it, and nothing upstream; a second hypoid pair (ISO 23509 F.3)
+runs through the hypoid chain with its rigid UTE on the tangency TCA.
 """
 
 import re
@@ -368,3 +369,23 @@ def test_inconsistent_sections_stop_before_any_job(study, name, change, message)
     work, _ = study
     run = _dry_run_with(work, name, change)
     assert run.returncode != 0 and message in run.stdout + run.stderr, run.stderr[-3000:]
+
+
+def test_iso_f3_pair_through_the_quick_chain_keeps_the_tangency_te(study):
+    """The ISO 23509 F.3 hypoid through the hypoid chain on the quick grids (11 × 15): the rigid UTE
+    of the LTCA's cells follows the tangency TCA within 1″ at all 12 positions (measured 0.50″).
+    Where a pinion normal line passed beyond the gear's tip edge, the gap along the cell's own
+    normal understated the edge's distance by κd²/2, up to 5 µm here, and closed the entering
+    pair on the tip edge up to 11.6″ early (docs/ltca.md, *Edge contact*)."""
+    from hypoidlab.io import read_artefact
+
+    work, _ = study
+    cfg = yaml.safe_load((work / "config" / "quick.yaml").read_text())
+    cfg["results"] = "results-f3"
+    cfg["hypoid"]["case"] = "config/cases/iso23509_F3_hypoid.yaml"
+    (work / "config" / "f3_quick.yaml").write_text(yaml.safe_dump(cfg))
+    run = _snakemake(work, "results-f3/hypoid/meshing.nc", "--configfile", "config/f3_quick.yaml")
+    assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-8000:]
+    ds = read_artefact(work / "results-f3" / "hypoid" / "meshing.nc")
+    diff = np.degrees(ds["ute"].values - ds["ute_tca"].values) * 3600
+    assert np.abs(diff - diff.mean()).max() < 1.0
