@@ -104,18 +104,17 @@ def test_winkler_springs(pair):
     assert n_pairs_loaded == {1, 2}
 
 
-def test_edge_contact_gap_is_the_distance_of_the_edge():
-    """A pinion cylinder (radius R about z) against a gear plane that leans toward it and ends at
-    its tip edge (x_e, y_e) before its closest approach: the edge is the closest point, and where a
-    pinion normal line passes beyond it the gap is the edge line's distance from the cylinder,
-    hypot(x_e, y_e) − R, for nodes and refined cells alike, with the edge point as contact point
-    and the cylinder's normal at its foot. (Measured along the node's own normal it came out short
-    by ≈ R δψ²/2, δψ the node's angle past the edge: 1.5 nm here, 5 µm on the quick grids of the
-    ISO 23509 F.3 hypoid.) The foot of a point beyond the flank is the closest point of its
-    boundary, also on a skewed parametrisation."""
+CYLINDER_RADIUS = 0.02
+
+
+def _cylinder_and_plane(x_e, y_e, lean):
+    """PairGeometry of a pinion cylinder (radius 0.02 m about z; ψ ∈ ±0.2 rad × z ∈ ±5 mm, 41 × 5
+    nodes) against a gear plane through (x_e, y_e) that leans toward it with slope −``lean``, from
+    x = −6 mm to its tip edge x = x_e; identity placements. Returns (geo, ψ, z, cylinder normals,
+    plane normal)."""
     from hypoidlab.contact.separation import MemberPlacement
 
-    R, x_e, y_e, lean = 0.02, 0.002, 0.02001, 0.2
+    R = CYLINDER_RADIUS
     psi, z = np.linspace(-0.2, 0.2, 41), np.linspace(-0.005, 0.005, 5)
     P, Z = np.meshgrid(psi, z, indexing="ij")
     nrm = np.stack([np.sin(P), np.cos(P), 0 * P], -1)
@@ -128,7 +127,37 @@ def test_edge_contact_gap_is_the_distance_of_the_edge():
     n_plane = -np.array([lean, 1.0, 0.0]) / np.hypot(lean, 1.0)
     gg = FlankGrid(gear, np.tile(n_plane, (*X.shape, 1)), tributary_area(gear), flat, flat, x, zg)
     place = MemberPlacement(np.array([0.0, 0.0, 1.0]), np.zeros(3), np.eye(3), 1000)
-    geo = PairGeometry(gp, gg, place, place)
+    return PairGeometry(gp, gg, place, place), psi, z, nrm, n_plane
+
+
+def test_edge_cell_stands_for_its_node_where_the_node_is_closest():
+    """A cell at the pinion grid's edge is a half box that does not sample its node. Where the node
+    is the closest point of its cell (the gear plane's closest approach lies beyond the pinion
+    flank, so the gap falls toward the edge row) the cell keeps the node's gap and with it the
+    node's contact point, normal and moment arm (they came from the best sample, 7 µm inside)."""
+    geo, psi, z, _, _ = _cylinder_and_plane(0.02, 0.02001, np.tan(0.3))
+    gap = geo.pair_gap(0, 0.0, 0.0, gear_tooth=0)
+    last = np.arange(gap.s.size)[-z.size:]  # the row ψ = 0.2
+    assert np.all(np.isfinite(gap.s[last])) and not gap.edge[last].any()
+    node = {f: getattr(gap, f)[last].copy() for f in ("s", "point", "normal", "h")}
+    geo.refine_cells(gap, np.flatnonzero(np.isfinite(gap.s)), 0.0, 0.0)
+    for f, value in node.items():
+        np.testing.assert_array_equal(getattr(gap, f)[last], value, err_msg=f)
+    # the rows inside are sampled through their node: their gap can only fall
+    assert np.all(np.diff(gap.s.reshape(psi.size, z.size)[:, 2]) < 0)
+
+
+def test_edge_contact_gap_is_the_distance_of_the_edge():
+    """A pinion cylinder (radius R about z) against a gear plane that leans toward it and ends at
+    its tip edge (x_e, y_e) before its closest approach: the edge is the closest point, and where a
+    pinion normal line passes beyond it the gap is the edge line's distance from the cylinder,
+    hypot(x_e, y_e) − R, for nodes and refined cells alike, with the edge point as contact point
+    and the cylinder's normal at its foot. (Measured along the node's own normal it came out short
+    by ≈ R δψ²/2, δψ the node's angle past the edge: 1.5 nm here, 5 µm on the quick grids of the
+    ISO 23509 F.3 hypoid.) The foot of a point beyond the flank is the closest point of its
+    boundary, also on a skewed parametrisation."""
+    R, x_e, y_e, lean = CYLINDER_RADIUS, 0.002, 0.02001, 0.2
+    geo, psi, z, nrm, n_plane = _cylinder_and_plane(x_e, y_e, lean)
     exact = np.hypot(x_e, y_e) - R
     psi_e = np.arctan2(x_e, y_e)
     gap = geo.pair_gap(0, 0.0, 0.0, gear_tooth=0)
