@@ -36,6 +36,7 @@ spur:
     n_pairs: 3
     separation_cutoff: 2.0e-05
     cell_samples: [7, 1]
+    cell_gap: closest
     single_pair_stiffness: true
     contact_near: 3
     reference_pinion_speed: 104.71975511965977
@@ -132,6 +133,10 @@ hypoid:
     # nearer the zero-cell limit, weaker light-load CED check; docs/ltca_hypoid.md, "Cells along
     # the contact line")
     contact_cell_shear: 0
+    # closest: a cell closes when its closest point touches; mean: the mean gap of its box (the
+    # TVMS of these cells within ~3 % of finer ones instead of +10-30 %, but more positions
+    # beyond 2 % in the per-pair CED check; docs/ltca.md, "Cell gap")
+    cell_gap: closest
     contact_near: 3
     single_pair: false
     kkt_tolerance: 1.0e-08

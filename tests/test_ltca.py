@@ -147,6 +147,38 @@ def test_edge_cell_stands_for_its_node_where_the_node_is_closest():
     assert np.all(np.diff(gap.s.reshape(psi.size, z.size)[:, 2]) < 0)
 
 
+def test_mean_cell_gap_is_the_mean_over_the_box():
+    """``rule="mean"``: a cell whose box faces the gear plane throughout takes the mean of the gaps
+    at its 7 × 3 samples (here the exact cylinder–plane gaps along the cylinder normal, to the
+    0.1 nm of the pinion spline near its ends), with the
+    point and normal of its centre sample (the node, on this uniform grid); the
+    returned closures are the cells' closest points, the same under both rules."""
+    geo, psi, z, _, n_plane = _cylinder_and_plane(0.006, 0.02001, 0.2)
+    R = CYLINDER_RADIUS
+    closest = geo.pair_gap(0, 0.0, 0.0, gear_tooth=0)
+    mean = geo.pair_gap(0, 0.0, 0.0, gear_tooth=0)
+    node = {f: getattr(mean, f).copy() for f in ("point", "normal")}
+    nodes = np.flatnonzero(np.isfinite(mean.s))
+    q_closest = geo.refine_cells(closest, nodes, 0.0, 0.0, rule="closest")
+    q_mean = geo.refine_cells(mean, nodes, 0.0, 0.0, rule="mean")
+    np.testing.assert_allclose(q_mean, q_closest, rtol=1e-6)  # two projections (warm starts)
+    iu, iv = np.divmod(nodes, z.size)
+    interior = (iu > 0) & (iu < psi.size - 1) & (iv > 0) & (iv < z.size - 1) & (psi[iu] < 0.1)
+    k = nodes[interior]
+    dpsi = psi[1] - psi[0]
+    samples = psi[iu[interior], None] + dpsi * ((np.arange(7) + 0.5) / 7 - 0.5)
+    m = np.stack([np.sin(samples), np.cos(samples), 0 * samples], -1)
+    plane = (n_plane @ [0.006, 0.02001, 0.0] - R * (m @ n_plane)) / (m @ n_plane)
+    np.testing.assert_allclose(mean.s[k], plane.mean(axis=1), rtol=0, atol=1e-10)  # spline of the cylinder
+    assert np.all(mean.s[k] > closest.s[k])
+    # the normals come from the spline tangents (to 1e-7), the points from the normal lines over gaps
+    # of ~2 mm (to 1e-9 m)
+    for (f, value), tol in zip(node.items(), (1e-9, 1e-7)):
+        np.testing.assert_allclose(getattr(mean, f)[k], value[k], rtol=0, atol=tol, err_msg=f)
+    with pytest.raises(ValueError, match="cell gap rule 'middle'"):
+        geo.refine_cells(mean, nodes, 0.0, 0.0, rule="middle")
+
+
 def test_edge_contact_gap_is_the_distance_of_the_edge():
     """A pinion cylinder (radius R about z) against a gear plane that leans toward it and ends at
     its tip edge (x_e, y_e) before its closest approach: the edge is the closest point, and where a

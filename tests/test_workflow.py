@@ -389,3 +389,31 @@ def test_iso_f3_pair_through_the_quick_chain_keeps_the_tangency_te(study):
     ds = read_artefact(work / "results-f3" / "hypoid" / "meshing.nc")
     diff = np.degrees(ds["ute"].values - ds["ute_tca"].values) * 3600
     assert np.abs(diff - diff.mean()).max() < 1.0
+
+
+def test_mean_cell_gap_converges_faster(study):
+    """On the quick hypoid chain, cells that take the mean gap of their box (``cell_gap: mean``)
+    change less toward cells 4× finer than closest-point cells do, at one and at two cells per
+    grid cell, and the two rules draw together as the cells shrink (the same limit); the unloaded
+    TE is the exact rigid contact under both rules (docs/ltca.md, *Cell gap*)."""
+    from hypoidlab.contact.hypoid_ltca import run_hypoid_ltca
+    from hypoidlab.stages.hypoid_ltca import build_model
+
+    params, inputs = _quick_ltca_inputs(study)
+    loads = [100.0, 2000.0]
+
+    def run(rule, f):
+        model, _ = build_model(*inputs, dict(params, cell_gap=rule, contact_refinement=f))
+        return run_hypoid_ltca(model, loads, params["n_roll"]).roll
+
+    res = {(rule, f): run(rule, f) for rule in ("closest", "mean") for f in (1, 2, 4)}
+    tvms = {key: r.tvms.mean(axis=1) for key, r in res.items()}
+    for f in (1, 2):
+        change = {rule: np.abs(tvms[rule, f] - tvms[rule, 4]) for rule in ("closest", "mean")}
+        assert np.all(change["mean"] < change["closest"])
+        np.testing.assert_allclose(res["mean", f].ute, res["closest", f].ute, rtol=0, atol=1e-12)
+        assert np.all(res["closest", f].cell_offset == 0) and res["mean", f].cell_offset.max() > 0
+    gap = {f: np.abs(tvms["mean", f] - tvms["closest", f]) for f in (1, 4)}
+    assert np.all(gap[4] < gap[1])
+    for key, value in tvms.items():
+        print(key, np.round(value / 1e6, 2))

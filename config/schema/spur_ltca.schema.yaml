@@ -54,9 +54,21 @@ properties:
     items: {type: integer, minimum: 1, maximum: 15}
     default: [7, 3]
     description: >
-      samples of the unloaded gap per cell along the profile and across the face (1); the
-      smallest represents the cell. One across the face suffices for spur gears, whose contact
-      lines are parallel to the axis
+      samples of the unloaded gap per cell along the profile and across the face (1), from which
+      the cell gap is taken (cell_gap). One across the face suffices for spur gears, whose
+      contact lines are parallel to the axis
+  cell_gap:
+    type: string
+    enum: [closest, mean]
+    default: closest
+    description: >
+      what a contact cell takes as its unloaded gap: "closest", its closest point (the cell
+      closes when any part of it touches, so coarse cells make the contact too stiff), or "mean",
+      the mean over its sampled box where the whole box faces the gear flank (the weak form of
+      the contact condition for the cell's uniform pressure; on the hypoid study's cells the mean
+      TVMS lies within about 3 % of finer cells instead of 10-27 %, but the per-position CED
+      cross-check at light and at the highest load gets worse); either way each pair's rigid
+      contact, and so the unloaded TE, is the exact one (docs/ltca.md, "Cell gap")
   single_pair_stiffness:
     type: boolean
     default: true

@@ -10,8 +10,12 @@ At each roll position φ1 (pinion angle, rad):
 
 1. rigid TCA: gear angle φ2 with the smallest gap over all tracked pairs zero
    (:meth:`PairGeometry.rigid_gear_angle`); ute = φ2 − φ2,ref − (z1/z2) φ1;
-2. cell gaps: near the contact each pinion node stands for the closest point of its tributary
-   cell (:meth:`PairGeometry.refine_cells`), then the rigid closure is re-applied;
+2. cell gaps: near the contact each pinion node stands for its tributary cell, whose gap is the
+   mean over the cell or its closest point (``cell_gap``, :meth:`PairGeometry.refine_cells`);
+   each pair's cell gaps are then turned to the pair's exact rigid closure (from the cells'
+   closest points; for the cell mean a turn ``cell_offset`` of O(Δ²), a discretisation of the
+   unloaded kinematics that would otherwise enter θ, the load sharing and the stiffness), and the
+   rigid closure of all pairs is re-applied;
    cells: pinion nodes whose unloaded gap s_k ≤ ``cutoff``; a node beyond the cut-off is
    dropped, and after each solve every dropped node that could close (s_k < h_k θ) is checked,
    g_k = (C p)_k + s_k − h_k θ ≥ 0, and added with a re-solve if it would penetrate — so the
@@ -52,7 +56,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
-from .separation import MemberPlacement, PairGap, PairGeometry, closure_field
+from .separation import CELL_GAP_RULES, MemberPlacement, PairGap, PairGeometry, closure_field
 from .solver import LoadSolution, SolverError, solve_load_distribution
 
 
@@ -130,6 +134,9 @@ class Position:
     gear_teeth: list[int]
     gaps: list[PairGap]
     closure: np.ndarray  # (n_pairs,) rad, rigid closure of each pair alone (≥ 0)
+    #: (n_pairs,) rad, how far each pair's cell gaps closed behind its exact rigid contact (the
+    #: turn taken out of them; 0 for the closest-point cells)
+    cell_offset: np.ndarray = field(default=None)
     pair: np.ndarray = field(default=None)  # (n,) pair index of each cell
     node: np.ndarray = field(default=None)  # (n,) pinion node index of each cell
     C: np.ndarray = field(default=None)  # (n, n) m/N
@@ -198,9 +205,12 @@ class LTCAModel:
 
     def __init__(self, geometry: PairGeometry, pinion_compliance: MemberCompliance,
                  gear_compliance: MemberCompliance, contact: np.ndarray, *, n_pairs: int = 3,
-                 phi2_ref: float = 0.0, cutoff: float = 3e-5, subsamples=(7, 3)):
+                 phi2_ref: float = 0.0, cutoff: float = 3e-5, subsamples=(7, 3), cell_gap: str = "closest"):
         if n_pairs < 1:
             raise ValueError("LTCAModel: n_pairs must be >= 1")
+        if cell_gap not in CELL_GAP_RULES:
+            raise ValueError(f"LTCAModel: cell_gap = {cell_gap!r} (allowed: {', '.join(CELL_GAP_RULES)})")
+        self.cell_gap = cell_gap
         self.geo = geometry
         self.cp, self.cg = pinion_compliance, gear_compliance
         N = geometry.n_nodes
@@ -291,11 +301,20 @@ class LTCAModel:
         geo = self.geo
         teeth = self.teeth_at(phi1, phi_centre)
         phi2, gaps = geo.rigid_gear_angle(teeth, phi1, self.phi2_guess(phi1))
-        # cell gaps (smallest over each cell) near the contact, then the exact rigid closure:
-        # a rotation δ of the gear changes every gap by −h δ (first order; δ is ~1e-6 rad here)
-        for g in gaps:
-            cand = np.flatnonzero(np.isfinite(g.s) & (g.s <= self.cutoff + self._cell_margin))
-            geo.refine_cells(g, cand, phi1, phi2, self.subsamples)
+        # cell gaps near the contact, then the rigid closures: a rotation δ of the gear changes
+        # every gap by −h δ (first order; δ is ~1e-6 rad here). Each pair's cell gaps are turned
+        # so that their closure is the pair's exact one (its cells' closest points and the nodes
+        # not refined): the same for the closest point, a shift of O(Δ²) for the cell mean
+        offset = np.zeros(len(gaps))
+        for a, g in enumerate(gaps):
+            near = np.isfinite(g.s) & (g.s <= self.cutoff + self._cell_margin)
+            rest = closure_field(np.where(near, np.inf, g.s), g.h)
+            closest = geo.refine_cells(g, np.flatnonzero(near), phi1, phi2, self.subsamples, self.cell_gap)
+            exact = min(float(np.min(rest)), float(np.min(closest, initial=np.inf)))
+            cells = float(np.min(closure_field(g.s, g.h)))
+            if np.isfinite(exact) and cells > exact:
+                offset[a] = cells - exact
+                g.s -= g.h * offset[a]
         ratios = [closure_field(g.s, g.h) for g in gaps]
         delta = min(float(np.min(r)) for r in ratios)
         if not np.isfinite(delta):
@@ -307,7 +326,7 @@ class LTCAModel:
         closure = np.array([max(float(np.min(r)) - delta, 0.0) for r in ratios])
         pos = Position(phi1=phi1, phi2=phi2, ute=phi2 - self.phi2_ref - self.ratio * phi1,
                        pinion_teeth=teeth, gear_teeth=[g.gear_tooth for g in gaps], gaps=gaps,
-                       closure=closure)
+                       closure=closure, cell_offset=offset)
         pair, node = [], []
         for a, g in enumerate(gaps):
             keep = np.flatnonzero(np.isfinite(g.s) & (g.s <= self.cutoff) & (g.h > 0))
@@ -494,6 +513,8 @@ class RollResult:
     #: wall/CPU seconds: ``geometry`` (rigid TCA, cells, compliance of every position, computed once
     #: and shared by all loads) and ``solve`` (load, 2) per load (load distributions, meshing quantities)
     timing: dict = field(default_factory=dict)
+    #: (roll, pair) rad, the turn taken out of each pair's cell gaps (:class:`Position`)
+    cell_offset: np.ndarray = field(default=None)
 
     @property
     def lte(self):
@@ -586,6 +607,7 @@ def roll_loop(model: LTCAModel, torques: Sequence[float], n_roll: int, cycles: i
     pgap = np.ones((nl, n, npair))
     teeth = np.zeros((n, npair), int)
     ute = np.zeros(n)
+    cell_offset = np.zeros((n, npair))
     warm: list[set | None] = [None] * nl
     for j, phi1 in enumerate(roll):
         t0 = (time.perf_counter(), time.process_time())
@@ -593,6 +615,7 @@ def roll_loop(model: LTCAModel, torques: Sequence[float], n_roll: int, cycles: i
         clock += (time.perf_counter() - t0[0], time.process_time() - t0[1])
         teeth[j] = pos.pinion_teeth
         ute[j] = pos.ute
+        cell_offset[j] = pos.cell_offset
         for il, T in enumerate(torques):
             t0 = (time.perf_counter(), time.process_time())
             lab = f"LTCA at pinion angle {phi1:.6g} rad, gear torque {T:.6g} N m"
@@ -631,5 +654,6 @@ def roll_loop(model: LTCAModel, torques: Sequence[float], n_roll: int, cycles: i
     out = RollResult(torques, roll, teeth, ute, R["theta"], R["emf"], vec["F"], vec["emp"], vec["loa"],
                      R["lam_p"], R["lam_g"], pair_force, R["kt"], R["ktan"], pair_k, R["tres"], R["kkt"],
                      R["tmis"], R["ncell"], R["nload"], R["iters"], fmap, pgap, phi_centre,
-                     model.geo.pin_place.z, timing={"geometry": clock.copy(), "solve": t_solve})
+                     model.geo.pin_place.z, timing={"geometry": clock.copy(), "solve": t_solve},
+                     cell_offset=cell_offset)
     return out

@@ -301,6 +301,9 @@ def _foot_kernel(tu, tv, c, k, Q, u0, v0, ulo, uhi, vlo, vhi, tol, max_iter):
 #: with steps shrinking by ρ ≤ 2/3 the point still moves by at most 2 × its last step
 _CONTRACTION = 2.0 / 3.0
 
+#: what a contact cell takes as its gap (:meth:`PairGeometry.refine_cells`)
+CELL_GAP_RULES = ("mean", "closest")
+
 
 @njit(cache=True)
 def _intersect_kernel(tu, tv, c, k, P, n, u0, v0, ulo, uhi, vlo, vhi, tol_u, tol_v, max_iter, far):
@@ -739,8 +742,10 @@ class PairGeometry:
         return [name for name, mask in self._edges_at(np.asarray(u), np.asarray(v)).items()
                 if mask and name not in self.real_edges]
 
-    def refine_cells(self, gap: PairGap, nodes, phi1: float, phi2: float, sub=(7, 3)) -> None:
-        """Replace the node gaps of ``nodes`` by the smallest gap over each node's cell, in place.
+    def refine_cells(self, gap: PairGap, nodes, phi1: float, phi2: float, sub=(7, 3),
+                     rule: str = "closest") -> np.ndarray:
+        """Replace the node gaps of ``nodes`` by the gap of each node's cell, in place; returns
+        the closure s/h of each cell's closest point (the exact rigid contact, both rules).
 
         The cell of a node is its tributary box in (u, v) (halfway to the neighbours), sheared
         by u → u + shear (v − v_node) when :attr:`shear` is set (clipped to the flank). It is
@@ -753,10 +758,20 @@ class PairGeometry:
         arm and mapped gear parameters are those of that point (those of the node where the node
         is closer: a half box at the grid edge does not sample it). A cell model with node gaps
         would miss contact lines that pass between nodes by up to Δ²/(8 R') (Δ node spacing, R'
-        relative radius of curvature), micrometres for practical grids."""
+        relative radius of curvature), micrometres for practical grids.
+
+        ``rule`` sets what the contact model takes as the cell's gap (docs/ltca.md, *Cell gap*):
+        ``"closest"``, the closest point above; ``"mean"``, for a box whose every sample meets the
+        gear flank inside its edges, the mean over the samples (the weak form of the contact
+        condition for the cell's uniform pressure, whose displacement is a box mean too), with the
+        point, normal, moment arm and gear parameters of the box's centre sample, and the closest
+        point for the boxes that reach a gear edge or leave the flank (there the gap has a kink or
+        an end, and the edge carries the contact)."""
+        if rule not in CELL_GAP_RULES:
+            raise ValueError(f"refine_cells: cell gap rule {rule!r} (allowed: {', '.join(CELL_GAP_RULES)})")
         nodes = np.asarray(nodes, int)
         if nodes.size == 0:
-            return
+            return np.zeros(0)
         mu, mv = int(sub[0]), int(sub[1])
         nv_ = self.pinion.shape[1]
         iu, iv = np.divmod(nodes, nv_)
@@ -840,6 +855,18 @@ class PairGeometry:
         # half box at the grid edge does not sample its node)
         with np.errstate(invalid="ignore"):
             fin = np.isfinite(t_f) & (t_f <= gap.s[nodes] + 1e-11 + 1e-9 * np.abs(gap.s[nodes]))
+        closest = closure_field(np.where(fin, t_f, gap.s[nodes]), np.where(fin, h, gap.h[nodes]))
+        if rule == "mean":  # boxes whose every sample meets the gear flank inside its edges
+            inside = ok.reshape(nodes.size, -1).all(axis=1)
+            centre = np.argmin(dist) + rows * (mu * mv)
+            mean = flat.mean(axis=1)
+            fin = np.where(inside, True, fin)
+            t_f = np.where(inside, mean, t_f)
+            h_c = np.einsum("ij,ij->i", np.cross(a2, pts[centre] - o2), n[centre])
+            point = np.where(inside[:, None], pts[centre], point)
+            n_f = np.where(inside[:, None], n[centre], n_f)
+            h = np.where(inside, h_c, h)
+            ug_f, vg_f = np.where(inside, ug[centre], ug_f), np.where(inside, vg[centre], vg_f)
         upd = nodes[fin]
         gap.s[upd] = t_f[fin]
         gap.point[upd] = point[fin]
@@ -847,6 +874,7 @@ class PairGeometry:
         gap.h[upd] = h[fin]
         gap.u_gear[upd] = ug_f[fin]
         gap.v_gear[upd] = vg_f[fin]
+        return closest
 
     def _closure(self, gap: PairGap) -> float:
         """Gear rotation (rad) that closes the smallest gap of one pair, continuous in (u, v);

@@ -141,7 +141,7 @@ def build_model(surfaces_ds, comp_p, comp_g, E: float, nu: float, params):
     geo = PairGeometry(cells, gg, pp, pg, shear=cell_shear(params["contact_cell_shear"], cells, gg, pp, pg))
     contact = flank_influence(cells, E, nu, E, nu, near=params["contact_near"], shear=geo.shear)
     model = HypoidLTCAModel(geo, cp, cg, contact, n_pairs=params["n_pairs"], phi2_ref=0.0,
-                            cutoff=params["separation_cutoff"])
+                            cutoff=params["separation_cutoff"], cell_gap=params["cell_gap"])
     fe = {"pinion_fe_dof": int(vp.attrs.get("dof", 0)), "gear_fe_dof": int(vg.attrs.get("dof", 0))}
     return model, fe
 
@@ -190,6 +190,9 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
                                  "gear rotation closing each pair's smallest unloaded separation, "
                                  "min_k s_k/h_k: how far the pair's own unloaded TE lies below the mesh's "
                                  "(0 for the pair in rigid contact; nan: the pair cannot touch)"),
+        "cell_offset": (("roll", "pair"), res.roll.cell_offset, "rad",
+                        "gear rotation taken out of each pair's cell gaps so that their closure is the "
+                        "pair's exact rigid contact (0 for closest-point cells; cell_gap attribute)"),
         "centre_approach": (p3, np.nan_to_num(res.centre_approach), "m", "elastic approach of both members "
                             "at each pair's load centre along its normal, w_a (0: pair not loaded)"),
         "centre_separation": (p3, np.nan_to_num(res.centre_separation), "m", "unloaded separation at "
@@ -266,7 +269,8 @@ def meshing_dataset(res, model, pair, blank_ds, surfaces_ds, params, fe: dict):
     f_v = round((cells.v.size - 1) / max(model.cp.v.size - 1, 1))
     pu = (cells.u, dict(pu.attrs, contact_refinement=f_u))
     pv = (cells.v, dict(pv.attrs, contact_refinement=f_v, contact_cell_shear=model.geo.shear,
-                        contact_cell_shear_units="1/m (du/dv of the cells' long sides)"))
+                        contact_cell_shear_units="1/m (du/dv of the cells' long sides)",
+                        cell_gap=model.cell_gap))
     ds = ds.assign_coords(
         pair=("pair", np.arange(rr.pair_force.shape[-1]), {"units": "1", "long_name": "tracked tooth pair"}),
         edge=("edge", np.array(EDGES), {"units": "1", "long_name": "flank edge"}),

@@ -61,7 +61,8 @@ def build_model(geometry_ds, compliance_ds, params):
     contact = flank_influence(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E, pair.gear.nu,
                               near=params["contact_near"])
     model = LTCAModel(geo, cp, cg, contact, n_pairs=params["n_pairs"], phi2_ref=phi2_ref,
-                      cutoff=params["separation_cutoff"], subsamples=tuple(params["cell_samples"]))
+                      cutoff=params["separation_cutoff"], subsamples=tuple(params["cell_samples"]),
+                      cell_gap=params["cell_gap"])
     return model, pair
 
 
@@ -146,6 +147,7 @@ def meshing_dataset(res, pair, geometry_ds, params, n_roll):
         geometric_contact_ratio=float(pair.contact_ratio),
         max_torque_residual=float(res.torque_residual.max()),
         max_kkt_residual=float(res.kkt_residual.max()),
+        cell_gap=params["cell_gap"],
     )
     nr = res.emf.shape[1]
     if nr >= 2 * n_roll:
