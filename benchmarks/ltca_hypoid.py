@@ -128,7 +128,7 @@ def main(argv=None):
         g = PairGeometry(cells, gg, *places, shear=shear)
         g.surface.backend = g.pin_surface.backend = backend
         return HypoidLTCAModel(g, comps["pinion"], comps["gear"], contact, n_pairs=lt["n_pairs"],
-                               cutoff=lt["separation_cutoff"])
+                               cutoff=lt["separation_cutoff"], cell_gap=lt["cell_gap"])
 
     def timed(model, loads):
         t0, c0 = time.perf_counter(), time.process_time()

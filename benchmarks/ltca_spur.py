@@ -88,7 +88,7 @@ def main():
                                   near=lt_p["contact_near"])
         return LTCAModel(geo, comp["pinion"], comp["gear"], contact, n_pairs=lt_p["n_pairs"],
                          phi2_ref=ref, cutoff=lt_p["separation_cutoff"],
-                         subsamples=tuple(lt_p["cell_samples"]))
+                         subsamples=tuple(lt_p["cell_samples"]), cell_gap=lt_p["cell_gap"])
 
     t0, c0 = time.perf_counter(), time.process_time()
     m = model()

@@ -36,7 +36,7 @@ spur:
     n_pairs: 3
     separation_cutoff: 2.0e-05
     cell_samples: [7, 1]
-    cell_gap: closest
+    cell_gap: mean
     single_pair_stiffness: true
     contact_near: 3
     reference_pinion_speed: 104.71975511965977
@@ -124,19 +124,19 @@ hypoid:
     n_pairs: 5
     side: drive
     separation_cutoff: 3.0e-05
-    # contact cells 81 x 61, half as wide across the profile as the grid's: at 30 N m the CED
-    # cross-check misses 2 % at 1 position instead of 17, the stiffness error is +27 % instead of
-    # +33 %; [2, 2] would halve the error but costs 14 s per load case against the 10 s target
-    # (docs/ltca_hypoid.md, "Grid convergence")
+    # contact cells 81 x 61, half as wide across the profile as the grid's; with cell_gap mean
+    # (below) their mean TVMS lies 2.3 % (30 N m) to 0.2 % (6000 N m) above that of cells twice
+    # as fine along the face, which would cost 14 s per load case against the 10 s target
+    # (docs/ltca_hypoid.md, "Grid convergence"; docs/ltca.md, "Cell gap")
     contact_refinement: [2, 1]
     # 0: the grid's tributary boxes; "auto": cells sheared along the contact line (TVMS 2-8 %
     # nearer the zero-cell limit, weaker light-load CED check; docs/ltca_hypoid.md, "Cells along
     # the contact line")
     contact_cell_shear: 0
-    # closest: a cell closes when its closest point touches; mean: the mean gap of its box (the
-    # TVMS of these cells within ~3 % of finer ones instead of +10-30 %, but more positions
-    # beyond 2 % in the per-pair CED check; docs/ltca.md, "Cell gap")
-    cell_gap: closest
+    # mean: a cell closes on the mean gap of its box (TVMS of these cells within 0.3-2.4 % of
+    # cells twice as fine); closest: when its closest point touches (+5 to +30 %, fewer
+    # positions beyond 2 % in the per-pair CED check); docs/ltca.md, "Cell gap"
+    cell_gap: mean
     contact_near: 3
     single_pair: false
     kkt_tolerance: 1.0e-08
@@ -203,14 +203,14 @@ dynamics:
       orders: [selected]
     backlash:
       # where the paper's transition to chaos with growing backlash is: light load, omega_h in the
-      # middle of the 30 N m chaotic band of the regime map at zeta = 0.06 (omega_h 1.26-1.34 at
-      # zeta 0.056, 1.28-1.33 at 0.064; docs/dynamics.md); 500 N m for contrast; up to 80 um so
+      # middle of the 30 N m chaotic band of the regime map at zeta = 0.06 (omega_h 1.46-1.51 at
+      # zeta 0.056, 1.48-1.51 at 0.064; docs/dynamics.md); 500 N m for contrast; up to 80 um so
       # that the nominal backlash (72 um) lies in the sweep, at the former 0.25 um spacing
       range:
         start: 0.0
         stop: 8.0e-05
         points: 320
-      omega_h: 1.3
+      omega_h: 1.49
       chunks: 2
       orders: [selected]
       loads: [30, 500]

@@ -35,7 +35,7 @@ spur:
     n_pairs: 3
     separation_cutoff: 2.0e-05
     cell_samples: [7, 1]
-    cell_gap: closest
+    cell_gap: mean
     single_pair_stiffness: true
     contact_near: 1.5
     reference_pinion_speed: 104.71975511965977
@@ -120,7 +120,7 @@ hypoid:
     separation_cutoff: 3.0e-05
     contact_refinement: 1
     contact_cell_shear: 0
-    cell_gap: closest
+    cell_gap: mean
     contact_near: 1.5
     single_pair: false
     kkt_tolerance: 1.0e-08

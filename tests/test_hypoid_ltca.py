@@ -612,7 +612,7 @@ def test_cells_along_the_contact_line_remove_the_skew_of_the_grid(spur):
     contact lines along v (rectangular cells along the line), the same flank on parameters
     sheared by k (the lines cross the cells obliquely, so a closed cell spreads its load across
     the line: stiffer), and those sheared cells aligned with the line again (shear = −k): back to
-    the first."""
+    the first. Closest-point cells (``cell_gap`` closest), whose closure the skew affects."""
     _, gp, gg, pin, gear, phi2_ref = spur
     k, margin = 6.0, 0.06
 
@@ -620,7 +620,7 @@ def test_cells_along_the_contact_line_remove_the_skew_of_the_grid(spur):
         geo = PairGeometry(grid, gg, pin, gear, shear=shear)
         contact = flank_influence(grid, E, NU, E, NU, near=1.5, shear=shear)
         model = HypoidLTCAModel(geo, _kernel(grid, 1e-16), _kernel(gg, 1e-16), contact, n_pairs=3,
-                                phi2_ref=phi2_ref)
+                                phi2_ref=phi2_ref, cell_gap="closest")
         rr = run_hypoid_ltca(model, [300.0], 40).roll
         single = rr.pair_force[0].max(axis=-1) > 0.999 * rr.pair_force[0].sum(axis=-1)
         return rr.tvms[0], single

@@ -49,18 +49,20 @@ def beam_compliance(grid, root_radius, k_member=6e8, length=4e-3, neighbour=0.05
                             grid.u, grid.v)
 
 
-def spur_model(pair, grids, cp, cg, contact, cutoff=3e-5):
+def spur_model(pair, grids, cp, cg, contact, cutoff=3e-5, cell_gap="mean"):
     pin, gear, ref = spur_placements(pair.a_w, pair.pinion.z, pair.gear.z)
     geo = PairGeometry(grids["pinion"], grids["gear"], pin, gear)
-    return LTCAModel(geo, cp, cg, contact, n_pairs=3, phi2_ref=ref, cutoff=cutoff)
+    return LTCAModel(geo, cp, cg, contact, n_pairs=3, phi2_ref=ref, cutoff=cutoff, cell_gap=cell_gap)
 
 
-def test_rigid_tca_of_involutes_is_conjugate(pair):
+@pytest.mark.parametrize("cell_gap", ["closest", "mean"])
+def test_rigid_tca_of_involutes_is_conjugate(pair, cell_gap):
     """Unmodified involutes at the zero-backlash centre distance: the rigid gear angle is the
-    conjugate one, ute ≡ 0, and the closed pairs touch along their whole face."""
+    conjugate one, ute ≡ 0, and the closed pairs touch along their whole face (under both cell
+    gap rules: each pair's cells are turned onto its exact rigid contact)."""
     grids = grids_of(pair, 21, 5)
     model = spur_model(pair, grids, beam_compliance(grids["pinion"], pair.pinion.rf),
-                       beam_compliance(grids["gear"], pair.gear.rf), np.zeros((105, 105)))
+                       beam_compliance(grids["gear"], pair.gear.rf), np.zeros((105, 105)), cell_gap=cell_gap)
     centre = model.find_centre()
     for phi1 in centre + np.linspace(-0.5, 0.5, 5) * model.pitch:
         pos = model.position(float(phi1), centre)
@@ -69,9 +71,9 @@ def test_rigid_tca_of_involutes_is_conjugate(pair):
         assert 1 <= len(in_contact) <= 2
         for a in in_contact:
             g = pos.gaps[a]
+            k = int(np.argmin(g.s))
             # moment arm of a contact on the line of action is the gear base radius (the cell point
             # is the vertex of a parabola through sub-samples 1/7 of a node spacing apart: O(Δ³))
-            k = int(np.argmin(g.s))
             assert g.h[k] == pytest.approx(pair.gear.rb, rel=2e-5)
             assert np.sum(g.s < 1e-9) >= grids["pinion"].shape[1]  # a line across the face
 
@@ -140,7 +142,7 @@ def test_edge_cell_stands_for_its_node_where_the_node_is_closest():
     last = np.arange(gap.s.size)[-z.size:]  # the row ψ = 0.2
     assert np.all(np.isfinite(gap.s[last])) and not gap.edge[last].any()
     node = {f: getattr(gap, f)[last].copy() for f in ("s", "point", "normal", "h")}
-    geo.refine_cells(gap, np.flatnonzero(np.isfinite(gap.s)), 0.0, 0.0)
+    geo.refine_cells(gap, np.flatnonzero(np.isfinite(gap.s)), 0.0, 0.0, rule="closest")
     for f, value in node.items():
         np.testing.assert_array_equal(getattr(gap, f)[last], value, err_msg=f)
     # the rows inside are sampled through their node: their gap can only fall
@@ -150,14 +152,13 @@ def test_edge_cell_stands_for_its_node_where_the_node_is_closest():
 def test_mean_cell_gap_is_the_mean_over_the_box():
     """``rule="mean"``: a cell whose box faces the gear plane throughout takes the mean of the gaps
     at its 7 × 3 samples (here the exact cylinder–plane gaps along the cylinder normal, to the
-    0.1 nm of the pinion spline near its ends), with the
-    point and normal of its centre sample (the node, on this uniform grid); the
-    returned closures are the cells' closest points, the same under both rules."""
+    0.1 nm of the pinion spline near its ends); its point, normal, moment arm and gear parameters
+    stay those of its closest point, and the returned closures are the closest points', the same
+    under both rules."""
     geo, psi, z, _, n_plane = _cylinder_and_plane(0.006, 0.02001, 0.2)
     R = CYLINDER_RADIUS
     closest = geo.pair_gap(0, 0.0, 0.0, gear_tooth=0)
     mean = geo.pair_gap(0, 0.0, 0.0, gear_tooth=0)
-    node = {f: getattr(mean, f).copy() for f in ("point", "normal")}
     nodes = np.flatnonzero(np.isfinite(mean.s))
     q_closest = geo.refine_cells(closest, nodes, 0.0, 0.0, rule="closest")
     q_mean = geo.refine_cells(mean, nodes, 0.0, 0.0, rule="mean")
@@ -171,10 +172,9 @@ def test_mean_cell_gap_is_the_mean_over_the_box():
     plane = (n_plane @ [0.006, 0.02001, 0.0] - R * (m @ n_plane)) / (m @ n_plane)
     np.testing.assert_allclose(mean.s[k], plane.mean(axis=1), rtol=0, atol=1e-10)  # spline of the cylinder
     assert np.all(mean.s[k] > closest.s[k])
-    # the normals come from the spline tangents (to 1e-7), the points from the normal lines over gaps
-    # of ~2 mm (to 1e-9 m)
-    for (f, value), tol in zip(node.items(), (1e-9, 1e-7)):
-        np.testing.assert_allclose(getattr(mean, f)[k], value[k], rtol=0, atol=tol, err_msg=f)
+    for f in ("point", "normal", "h", "u_gear", "v_gear"):
+        np.testing.assert_allclose(getattr(mean, f)[k], getattr(closest, f)[k], rtol=1e-6, atol=1e-12,
+                                   err_msg=f)
     with pytest.raises(ValueError, match="cell gap rule 'middle'"):
         geo.refine_cells(mean, nodes, 0.0, 0.0, rule="middle")
 
@@ -206,14 +206,20 @@ def test_edge_contact_gap_is_the_distance_of_the_edge():
     np.testing.assert_allclose(gap.point[gap.edge][:, :2], np.tile([x_e, y_e], (z.size, 1)), atol=1e-12)
     np.testing.assert_allclose(gap.normal[gap.edge], np.tile([np.sin(psi_e), np.cos(psi_e), 0.0],
                                                              (z.size, 1)), atol=1e-9)
-    # cells (7 × 3 samples each): those that reach the edge stand for the edge point
+    # cells (7 × 3 samples each): those that reach the edge stand for the edge point (under the
+    # mean rule with the mean gap of their samples, which is above the edge's)
     nodes = np.flatnonzero(np.isfinite(gap.s))
-    geo.refine_cells(gap, nodes, 0.0, 0.0)
     row = np.abs(psi - psi_e) < 0.5 * (psi[1] - psi[0])
     at_edge = np.repeat(row, z.size)
-    np.testing.assert_allclose(gap.s[at_edge], exact, rtol=1e-8)
-    np.testing.assert_allclose(gap.point[at_edge][:, :2], np.tile([x_e, y_e], (z.size, 1)), atol=1e-12)
-    assert np.all(gap.s[np.isfinite(gap.s)] >= exact * (1 - 1e-8))
+    for rule in ("closest", "mean"):
+        cell = geo.pair_gap(0, 0.0, 0.0, gear_tooth=0)
+        geo.refine_cells(cell, nodes, 0.0, 0.0, rule=rule)
+        if rule == "closest":
+            np.testing.assert_allclose(cell.s[at_edge], exact, rtol=1e-8)
+        else:
+            assert np.all(cell.s[at_edge] > exact)
+        np.testing.assert_allclose(cell.point[at_edge][:, :2], np.tile([x_e, y_e], (z.size, 1)), atol=1e-12)
+        assert np.all(cell.s[np.isfinite(cell.s)] >= exact * (1 - 1e-8))
     # feet beyond the flank: the closest point of its boundary, here on a skewed parametrisation
     # of the cylinder (ψ = u + 2 v, z = v: S_u · S_v ≠ 0), where the Gauss–Newton step clipped into
     # the box would stop off it
@@ -419,14 +425,15 @@ def test_bilinear_interpolation_of_compliance_is_exact_at_nodes():
     np.testing.assert_allclose(_interp2(C, i2, w2, idx, w)[0], 0.5 * (C[1] + C[5]), rtol=1e-12)
 
 
-def test_tangent_stiffness_is_the_local_derivative(pair):
+@pytest.mark.parametrize("cell_gap", ["closest", "mean"])
+def test_tangent_stiffness_is_the_local_derivative(pair, cell_gap):
     """tvms_tangent = d emf/d ced at each load: equal to a centred difference of the LTCA at
     T(1 ± 1e-4), at loads a decade apart (where a difference across the loads would not be)."""
     grids = grids_of(pair, 17, 4)
     contact = flank_influence(grids["pinion"], pair.pinion.E, pair.pinion.nu, pair.gear.E,
                               pair.gear.nu, near=1.5)
     model = spur_model(pair, grids, beam_compliance(grids["pinion"], pair.pinion.rf),
-                       beam_compliance(grids["gear"], pair.gear.rf), contact)
+                       beam_compliance(grids["gear"], pair.gear.rf), contact, cell_gap=cell_gap)
     torques = 200e3 * pair.gear.b * pair.gear.r * np.array([0.02, 0.2, 2.0])
     res = roll_loop(model, torques, 5, single_pair=False)
     eps = 1e-4
@@ -437,5 +444,9 @@ def test_tangent_stiffness_is_the_local_derivative(pair):
         np.testing.assert_allclose(res.tvms_tangent[il], fd, rtol=1e-6)
     # the stiffening contact: the tangent is never below the secant (equal where every loaded cell
     # was closed at no load, as for a single loaded cell at light load) and above it at high load
+    # (at every position for closest-point cells; mean cells of this coarse grid, 17 nodes over
+    # the profile, keep the light-load cell set up to the highest load at 2 of the 5 positions)
     assert np.all(res.tvms_tangent >= res.tvms * (1 - 1e-9))
-    assert np.all(res.tvms_tangent[-1] > res.tvms[-1] * 1.01)
+    assert res.tvms_tangent[-1].mean() > res.tvms[-1].mean() * 1.01
+    if cell_gap == "closest":
+        assert np.all(res.tvms_tangent[-1] > res.tvms[-1] * 1.01)

@@ -52,12 +52,12 @@ def test_mean_mesh_stiffness_against_iso(verification):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "FE-LTCA mean mesh stiffness is ~15.3 % below the potential-energy method. Verified cause: "
+    "FE-LTCA mean mesh stiffness is ~16.8 % below the potential-energy method. Verified cause: "
     "the FE bodies couple adjacent loaded teeth (a load on one tooth deflects its neighbour), which "
     "lowers the double-contact stiffness by ~20 % below the sum of the single pairs; the classical "
-    "PEM adds independent pairs. Per pair FE and PEM agree within 3 %, the FE sum of single pairs "
-    "is within 5 % of the PEM mesh stiffness, and the PEM with the neighbour coupling of an "
-    "independent whole-gear plane FE is within 1 % of the FE (docs/verification_spur.md)"))
+    "PEM adds independent pairs. Per pair FE and PEM agree within 5 %, the FE sum of single pairs "
+    "is within 3 % of the PEM mesh stiffness, and the PEM with the neighbour coupling of an "
+    "independent whole-gear plane FE is within 2.5 % of the FE (docs/verification_spur.md)"))
 def test_mean_mesh_stiffness_against_potential_energy(verification):
     assert abs(float(verification["mesh_difference_pem"])) <= 0.15
 

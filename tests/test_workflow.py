@@ -115,7 +115,8 @@ def test_hypoid_tangent_stiffness_is_d_emf_d_ced(study):
 
 
 def test_cells_along_the_contact_line_converge_faster(study):
-    """On the quick hypoid chain, contact cells sheared along the measured contact line
+    """On the quick hypoid chain, closest-point contact cells (``cell_gap: closest``, whose closure
+    the obliquely crossing contact line spreads) sheared along the measured contact line
     (``contact_cell_shear: auto``) give a mean TVMS nearer to that of cells 4× finer in both
     directions than the grid's own boxes do, at one and at two cells per grid cell (the cell-size
     error falls with the cells' width across the line, docs/ltca_hypoid.md); the slope is that of
@@ -127,7 +128,8 @@ def test_cells_along_the_contact_line_converge_faster(study):
     loads = [100.0, 2000.0]
 
     def tvms(shear, f):
-        model, _ = build_model(*inputs, dict(params, contact_cell_shear=shear, contact_refinement=f))
+        model, _ = build_model(*inputs, dict(params, contact_cell_shear=shear, contact_refinement=f,
+                                             cell_gap="closest"))
         return model.geo.shear, run_hypoid_ltca(model, loads, params["n_roll"]).roll.tvms.mean(axis=1)
 
     _, fine = tvms(0, 4)

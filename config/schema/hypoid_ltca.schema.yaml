@@ -42,16 +42,16 @@ properties:
     description: contact cells per pinion grid cell and direction, or [across the profile (u), along the face (v)]; the cells are resampled from the flank spline, the bulk FE compliance (on the grid nodes) is interpolated at them, the half-space part is computed on them, so the contact patch resolution is decoupled from the FE load points (1)
   cell_gap:
     type: string
-    enum: [closest, mean]
-    default: closest
+    enum: [mean, closest]
+    default: mean
     description: >
-      what a contact cell takes as its unloaded gap: "closest", its closest point (the cell
-      closes when any part of it touches, so coarse cells make the contact too stiff), or "mean",
-      the mean over its sampled box where the whole box faces the gear flank (the weak form of
-      the contact condition for the cell's uniform pressure; on the hypoid study's cells the mean
-      TVMS lies within about 3 % of finer cells instead of 10-27 %, but the per-position CED
-      cross-check at light and at the highest load gets worse); either way each pair's rigid
-      contact, and so the unloaded TE, is the exact one (docs/ltca.md, "Cell gap")
+      what a contact cell takes as its unloaded gap: "mean", the mean over its sampled box where
+      the whole box faces the gear flank (the weak form of the contact condition for the cell's
+      uniform pressure; on the hypoid study's cells the mean TVMS lies within 0.3-2.4 % of cells
+      twice as fine), or "closest", its closest point (the cell closes when any part of it
+      touches, so coarse cells make the contact too stiff: +5 to +30 % on the same cells, but
+      fewer positions beyond 2 % in the per-position CED cross-check); either way each pair's
+      rigid contact, and so the unloaded TE, is the exact one (docs/ltca.md, "Cell gap")
   contact_cell_shear:
     oneOf:
       - {type: string, enum: [auto]}

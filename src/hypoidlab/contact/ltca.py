@@ -205,7 +205,7 @@ class LTCAModel:
 
     def __init__(self, geometry: PairGeometry, pinion_compliance: MemberCompliance,
                  gear_compliance: MemberCompliance, contact: np.ndarray, *, n_pairs: int = 3,
-                 phi2_ref: float = 0.0, cutoff: float = 3e-5, subsamples=(7, 3), cell_gap: str = "closest"):
+                 phi2_ref: float = 0.0, cutoff: float = 3e-5, subsamples=(7, 3), cell_gap: str = "mean"):
         if n_pairs < 1:
             raise ValueError("LTCAModel: n_pairs must be >= 1")
         if cell_gap not in CELL_GAP_RULES:

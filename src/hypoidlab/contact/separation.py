@@ -743,7 +743,7 @@ class PairGeometry:
                 if mask and name not in self.real_edges]
 
     def refine_cells(self, gap: PairGap, nodes, phi1: float, phi2: float, sub=(7, 3),
-                     rule: str = "closest") -> np.ndarray:
+                     rule: str = "mean") -> np.ndarray:
         """Replace the node gaps of ``nodes`` by the gap of each node's cell, in place; returns
         the closure s/h of each cell's closest point (the exact rigid contact, both rules).
 
@@ -754,19 +754,19 @@ class PairGeometry:
         normal line leaves it across a real edge within its sub-cell: the gap and contact point of
         that edge point, as for nodes, module docstring), and the best interior sample is refined
         to the vertex of the parabola along u through it and its two neighbours (projected
-        again). The cell then stands for its closest point: gap, contact point, normal, moment
-        arm and mapped gear parameters are those of that point (those of the node where the node
-        is closer: a half box at the grid edge does not sample it). A cell model with node gaps
+        again). The cell's contact point, normal, moment arm and mapped gear parameters are those
+        of that closest point (those of the node where the node is closer: a half box at the grid
+        edge does not sample it). A cell model with node gaps
         would miss contact lines that pass between nodes by up to Δ²/(8 R') (Δ node spacing, R'
         relative radius of curvature), micrometres for practical grids.
 
-        ``rule`` sets what the contact model takes as the cell's gap (docs/ltca.md, *Cell gap*):
-        ``"closest"``, the closest point above; ``"mean"``, for a box whose every sample meets the
-        gear flank inside its edges, the mean over the samples (the weak form of the contact
-        condition for the cell's uniform pressure, whose displacement is a box mean too), with the
-        point, normal, moment arm and gear parameters of the box's centre sample, and the closest
-        point for the boxes that reach a gear edge or leave the flank (there the gap has a kink or
-        an end, and the edge carries the contact)."""
+        ``rule`` sets the cell's gap (docs/ltca.md, *Cell gap*): ``"closest"``, the closest
+        point's; ``"mean"``, the mean over the samples that can touch (edge samples with their
+        edge gaps; the weak form of the contact condition for the cell's uniform pressure, whose
+        displacement is a box mean too). The other fields are the closest point's under both
+        rules: where the box touches first, on the contact line. (Taking the closest point's gap
+        at some boxes and the mean at others would close the former early by the mean's excess,
+        e.g. the face ends of a spur contact line.)"""
         if rule not in CELL_GAP_RULES:
             raise ValueError(f"refine_cells: cell gap rule {rule!r} (allowed: {', '.join(CELL_GAP_RULES)})")
         nodes = np.asarray(nodes, int)
@@ -856,19 +856,13 @@ class PairGeometry:
         with np.errstate(invalid="ignore"):
             fin = np.isfinite(t_f) & (t_f <= gap.s[nodes] + 1e-11 + 1e-9 * np.abs(gap.s[nodes]))
         closest = closure_field(np.where(fin, t_f, gap.s[nodes]), np.where(fin, h, gap.h[nodes]))
-        if rule == "mean":  # boxes whose every sample meets the gear flank inside its edges
-            inside = ok.reshape(nodes.size, -1).all(axis=1)
-            centre = np.argmin(dist) + rows * (mu * mv)
-            mean = flat.mean(axis=1)
-            fin = np.where(inside, True, fin)
-            t_f = np.where(inside, mean, t_f)
-            h_c = np.einsum("ij,ij->i", np.cross(a2, pts[centre] - o2), n[centre])
-            point = np.where(inside[:, None], pts[centre], point)
-            n_f = np.where(inside[:, None], n[centre], n_f)
-            h = np.where(inside, h_c, h)
-            ug_f, vg_f = np.where(inside, ug[centre], ug_f), np.where(inside, vg[centre], vg_f)
         upd = nodes[fin]
         gap.s[upd] = t_f[fin]
+        if rule == "mean":  # the mean over the samples that can touch
+            touch = np.isfinite(flat)
+            count = touch.sum(axis=1)
+            some = count > 0
+            gap.s[nodes[some]] = np.where(touch, flat, 0.0)[some].sum(axis=1) / count[some]
         gap.point[upd] = point[fin]
         gap.normal[upd] = n_f[fin]
         gap.h[upd] = h[fin]
