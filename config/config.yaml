@@ -133,7 +133,7 @@ hypoid:
     # nearer the zero-cell limit, weaker light-load CED check; docs/ltca_hypoid.md, "Cells along
     # the contact line")
     contact_cell_shear: 0
-    # mean: a cell closes on the mean gap of its box (TVMS of these cells within 0.3-2.4 % of
+    # mean: a cell closes on the mean gap of its box (TVMS of these cells within 0.2-2.3 % of
     # cells twice as fine); closest: when its closest point touches (+5 to +30 %, fewer
     # positions beyond 2 % in the per-pair CED check); docs/ltca.md, "Cell gap"
     cell_gap: mean

@@ -45,13 +45,13 @@ properties:
     enum: [mean, closest]
     default: mean
     description: >
-      what a contact cell takes as its unloaded gap: "mean", the mean over its sampled box where
-      the whole box faces the gear flank (the weak form of the contact condition for the cell's
-      uniform pressure; on the hypoid study's cells the mean TVMS lies within 0.3-2.4 % of cells
-      twice as fine), or "closest", its closest point (the cell closes when any part of it
-      touches, so coarse cells make the contact too stiff: +5 to +30 % on the same cells, but
-      fewer positions beyond 2 % in the per-position CED cross-check); either way each pair's
-      rigid contact, and so the unloaded TE, is the exact one (docs/ltca.md, "Cell gap")
+      what a contact cell takes as its unloaded gap: "mean", the mean over the samples of its box
+      that can touch (the weak form of the contact condition for the cell's uniform pressure; on
+      the hypoid study's cells the mean TVMS lies within 0.2-2.3 % of cells twice as fine), or
+      "closest", its closest point (the cell closes when any part of it touches, so coarse cells
+      make the contact too stiff: +5 to +30 % on the same cells, but fewer positions beyond 2 %
+      in the per-position CED cross-check); either way the contact point is the closest point and
+      each pair's rigid contact, and so the unloaded TE, the exact one (docs/ltca.md, "Cell gap")
   contact_cell_shear:
     oneOf:
       - {type: string, enum: [auto]}

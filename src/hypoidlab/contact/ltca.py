@@ -312,7 +312,7 @@ class LTCAModel:
             closest = geo.refine_cells(g, np.flatnonzero(near), phi1, phi2, self.subsamples, self.cell_gap)
             exact = min(float(np.min(rest)), float(np.min(closest, initial=np.inf)))
             cells = float(np.min(closure_field(g.s, g.h)))
-            if np.isfinite(exact) and cells > exact:
+            if np.isfinite(exact) and np.isfinite(cells) and cells > exact:
                 offset[a] = cells - exact
                 g.s -= g.h * offset[a]
         ratios = [closure_field(g.s, g.h) for g in gaps]
