@@ -417,5 +417,3 @@ def test_mean_cell_gap_converges_faster(study):
         assert np.all(res["closest", f].cell_offset == 0) and res["mean", f].cell_offset.max() > 0
     gap = {f: np.abs(tvms["mean", f] - tvms["closest", f]) for f in (1, 4)}
     assert np.all(gap[4] < gap[1])
-    for key, value in tvms.items():
-        print(key, np.round(value / 1e6, 2))
