@@ -54,7 +54,7 @@ def section(title: str, path: Path, kind: str):
 
 
 def spur(res: Path) -> None:
-    v = section("Spur verification", res / "spur" / "verification.nc", "spur_verification")
+    v = section("Spur verification", res / "spur" / "verification.nc", "spur-verification")
     if v is None:
         return
     for k in ("fe_mean_mesh_stiffness", "pem_mean_mesh_stiffness", "pem_mean_mesh_stiffness_coupled",
@@ -117,7 +117,7 @@ def hypoid_ltca(res: Path) -> None:
 
 
 def hypoid_verify(res: Path) -> None:
-    v = section("Hypoid FE checks", res / "hypoid" / "verification.nc", "hypoid_verification")
+    v = section("Hypoid FE checks", res / "hypoid" / "verification.nc", "hypoid-verification")
     if v is None:
         return
     print(f"TVMS at {float(v['verify_load']):g} N m base → refined: {float(v['tvms_mean'][0]) / 1e8:.3f} → "
@@ -228,7 +228,7 @@ def job_times(res: Path) -> None:
           f"({total_cpu / 60:.1f} min)")
     for f in [*sorted((res / "hypoid").glob("compliance_*.nc")), res / "spur" / "compliance.nc"]:
         if f.exists():
-            ds = read_artefact(f, kind="spur_compliance" if f.parent.name == "spur" else "hypoid-compliance")
+            ds = read_artefact(f, kind="spur-compliance" if f.parent.name == "spur" else "hypoid-compliance")
             peaks = {k: round(float(ds[k].max()) / 2**30, 2) for k in ds.data_vars if "peak_memory" in k}
             times = {k.replace("time_", ""): round(float(ds[k]), 2) for k in ds.data_vars if "time_" in k}
             print(f"{f.name}: peak memory (GiB) {peaks}; times (s) {times}")

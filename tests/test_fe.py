@@ -181,7 +181,8 @@ def test_dataset_round_trip(refinements, tmp_path):
     from hypoidlab.io import read_artefact, write_artefact
 
     bc = refinements[1.0]
-    path = write_artefact(bc.to_dataset("pinion_"), tmp_path / "c.nc", title="t", stage="test")
+    path = write_artefact(bc.to_dataset("pinion_"), tmp_path / "c.nc", title="t", stage="test",
+                          kind="spur-compliance")
     back = fe.BulkCompliance.from_dataset(read_artefact(path), "pinion_")
     np.testing.assert_array_equal(back.matrix, bc.matrix)
     np.testing.assert_array_equal(back.offsets, bc.offsets)
@@ -239,7 +240,7 @@ def test_stage_writes_both_members(tmp_path):
     out = tmp_path / "compliance.nc"
     assert main(["spur-compliance", "--params", json.dumps(fe_params), "--geometry", str(geometry),
                  "--out", str(out)]) == 0
-    ds = read_artefact(out, kind="spur_compliance")
+    ds = read_artefact(out, kind="spur-compliance")
     grids = read_artefact(geometry)
     for tag in ("pinion", "gear"):
         var = ds[f"{tag}_bulk_compliance"]

@@ -370,7 +370,7 @@ def test_stage_writes_complete_artefact(tmp_path, capsys):
         assert not (tmp_path / "bad.nc").exists()
     assert main([*ver, "--meshing-refined", str(tmp_path / "m_refined.nc"),
                  "--out", str(tmp_path / "v.nc")]) == 0
-    v = read_artefact(tmp_path / "v.nc", kind="hypoid_verification")
+    v = read_artefact(tmp_path / "v.nc", kind="hypoid-verification")
     assert float(v["tvms_mean_change"]) == pytest.approx(-0.02, rel=1e-9)
     assert float(v["tvms_max"].sel(level="base")) == pytest.approx(7.7e8, rel=1e-9)
     assert int(v["passed_tvms_convergence"]) == 1 and list(v["passed_reciprocity"].values) == [1, 1]

@@ -24,13 +24,18 @@ def _dataset():
     )
 
 
+def _write(path, ds=None, **kw):
+    kw.setdefault("kind", "fourier")
+    return write_artefact(_dataset() if ds is None else ds, path, title="t", stage="unit", **kw)
+
+
 def test_roundtrip_carries_provenance(tmp_path):
     (tmp_path / "x").mkdir()
     (tmp_path / "x" / "in.nc").write_bytes(b"abc")
     path = write_artefact(_dataset(), tmp_path / "a.nc", title="t", stage="unit",
                           config_section={"b": 1, "a": [1, 2]}, inputs=[tmp_path / "x" / "in.nc"],
-                          kind="demo")
-    ds = read_artefact(path, kind="demo")
+                          kind="fourier")
+    ds = read_artefact(path, kind="fourier")
     assert ds.attrs["Conventions"] == "CF-1.10"
     assert ds.attrs["hypoidlab_version"] == __version__
     assert ds.attrs["hypoidlab_config_sha256"] == config_hash({"a": [1, 2], "b": 1})
@@ -48,7 +53,7 @@ def test_input_hash_follows_the_file_content(tmp_path):
     shas = []
     for k, text in enumerate((b"v1", b"v2")):  # the same path rewritten between two writes
         src.write_bytes(text)
-        out = write_artefact(_dataset(), tmp_path / f"o{k}.nc", title="t", stage="unit", inputs=[src])
+        out = _write(tmp_path / f"o{k}.nc", inputs=[src])
         shas.append(json.loads(read_artefact(out).attrs["hypoidlab_inputs_sha256"])[0])
     assert shas == [hashlib.sha256(b"v1").hexdigest(), hashlib.sha256(b"v2").hexdigest()]
 
@@ -56,7 +61,7 @@ def test_input_hash_follows_the_file_content(tmp_path):
 def test_an_artefact_of_another_input_is_refused(tmp_path):
     case = tmp_path / "truck.yaml"
     case.write_text("name: truck\n")
-    out = write_artefact(_dataset(), tmp_path / "surfaces.nc", title="t", stage="unit", inputs=[case])
+    out = _write(tmp_path / "surfaces.nc", inputs=[case])
     ds = read_artefact(out)
     copy = tmp_path / "elsewhere" / "same.yaml"  # the same content anywhere passes
     copy.parent.mkdir()
@@ -66,13 +71,13 @@ def test_an_artefact_of_another_input_is_refused(tmp_path):
     other.write_text("name: other\n")
     with pytest.raises(ArtefactError, match=r"surfaces\.nc was made from truck\.yaml, not from the case "):
         require_made_from(ds, out, other, "case")
-    bare = read_artefact(write_artefact(_dataset(), tmp_path / "bare.nc", title="t", stage="unit"))
+    bare = read_artefact(_write(tmp_path / "bare.nc"))
     require_made_from(bare, "bare.nc", other, "case")  # no recorded inputs: nothing to check
 
 
 def test_missing_input_is_refused_and_nothing_written(tmp_path):
     with pytest.raises(ArtefactError, match=r"input files not found: .*gone\.nc"):
-        write_artefact(_dataset(), tmp_path / "out" / "a.nc", title="t", stage="unit",
+        _write(tmp_path / "out" / "a.nc",
                        inputs=[tmp_path / "gone.nc"])
     assert not (tmp_path / "out").exists()
 
@@ -81,11 +86,11 @@ def test_missing_units_is_refused_and_nothing_written(tmp_path):
     ds = _dataset()
     ds["bad"] = ("roll", np.zeros(5))
     with pytest.raises(ArtefactError, match=r"bad \(units\)"):
-        write_artefact(ds, tmp_path / "b.nc", title="t", stage="unit")
+        _write(tmp_path / "b.nc", ds)
     # present but empty counts as missing (dimensionless is "1")
     ds["bad"].attrs.update(units=" ", long_name="")
     with pytest.raises(ArtefactError, match=r"bad \(units\), bad \(long_name\)"):
-        write_artefact(ds, tmp_path / "b.nc", title="t", stage="unit")
+        _write(tmp_path / "b.nc", ds)
     assert list(tmp_path.iterdir()) == []
 
 
@@ -95,13 +100,24 @@ def test_failed_write_leaves_no_file(tmp_path, monkeypatch):
 
     monkeypatch.setattr(xr.Dataset, "to_netcdf", boom)
     with pytest.raises(RuntimeError):
-        write_artefact(_dataset(), tmp_path / "c.nc", title="t", stage="unit")
+        _write(tmp_path / "c.nc")
     assert list(tmp_path.iterdir()) == []
 
 
+def test_artefact_kind_must_be_a_known_schema(tmp_path):
+    with pytest.raises(ValueError, match=r"unknown artefact kind 'spur_geometry'; known: .*spur-geometry"):
+        write_artefact(_dataset(), tmp_path / "k.nc", title="t", stage="unit", kind="spur_geometry")
+    with pytest.raises(TypeError, match="kind"):
+        write_artefact(_dataset(), tmp_path / "k.nc", title="t", stage="unit")
+    path = write_artefact(_dataset(), tmp_path / "k.nc", title="t", stage="unit", kind="meshing")
+    with pytest.raises(ValueError, match="unknown artefact kind 'mesh'"):
+        read_artefact(path, kind="mesh")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["k.nc"]
+
+
 def test_deterministic_content(tmp_path):
-    a = write_artefact(_dataset(), tmp_path / "a.nc", title="t", stage="unit", config_section={"k": 1})
-    b = write_artefact(_dataset(), tmp_path / "b.nc", title="t", stage="unit", config_section={"k": 1})
+    a = _write(tmp_path / "a.nc", config_section={"k": 1})
+    b = _write(tmp_path / "b.nc", config_section={"k": 1})
     da, db = read_artefact(a), read_artefact(b)
     assert da.identical(db)
     assert hashlib.sha256(a.read_bytes()).hexdigest() == hashlib.sha256(b.read_bytes()).hexdigest()
@@ -189,7 +205,7 @@ def test_corrupt_artefact_named(tmp_path, content):
 
 def test_truncated_artefact_named(tmp_path):
     path = write_artefact(_dataset(), tmp_path / "a.nc", title="t", stage="unit", config_section={},
-                          inputs=[], kind="demo")
+                          inputs=[], kind="fourier")
     path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
     with pytest.raises(ArtefactError, match="cannot read artefact"):
         read_artefact(path)

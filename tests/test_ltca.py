@@ -345,7 +345,7 @@ def _stage_inputs(tmp_path, pair, sap_margin):
 
     gparams = validate({"n_profile": 13, "n_face": 3, "sap_margin": sap_margin}, "spur_geometry")
     gds = geometry_dataset(pair, gparams, json.loads(case_json(CASE)))
-    write_artefact(gds, tmp_path / "geometry.nc", title="g", stage="test", kind="spur_geometry")
+    write_artefact(gds, tmp_path / "geometry.nc", title="g", stage="test", kind="spur-geometry")
     grids = load_grids(gds)
     parts = []
     for tag, member in (("pinion", pair.pinion), ("gear", pair.gear)):
@@ -354,7 +354,7 @@ def _stage_inputs(tmp_path, pair, sap_margin):
                             grids[tag].shape, (1e-3, 1e-3), member=tag)
         parts.append(bc.to_dataset(prefix=f"{tag}_"))
     write_artefact(xr.merge(parts), tmp_path / "compliance.nc", title="c", stage="test",
-                   kind="spur_compliance")
+                   kind="spur-compliance")
     return gds
 
 

@@ -361,7 +361,7 @@ def test_cli_writes_artefact(tmp_path, pair):
     params = load_yaml(ROOT / "config" / "quick.yaml")["spur"]["geometry"]
     rc = main(["spur-geometry", "--case", str(CASE), "--params", json.dumps(params), "--out", str(out)])
     assert rc == 0
-    ds = read_artefact(out, kind="spur_geometry")
+    ds = read_artefact(out, kind="spur-geometry")
     assert ds.attrs["contact_ratio"] == pytest.approx(pair.contact_ratio)
     assert ds.attrs["centre_distance"] == pytest.approx(0.09)
     back = spur.load_pair(ds)

@@ -29,6 +29,14 @@ from . import __version__
 
 ZLIB_LEVEL = 4
 
+#: The artefact schemas (``hypoidlab_kind``), one per kind of stage output (docs/artefacts.md).
+ARTEFACT_KINDS = frozenset({
+    "spur-geometry", "spur-compliance", "spur-verification",
+    "hypoid-blank", "hypoid-settings", "hypoid-surfaces", "hypoid-tca", "hypoid-compliance",
+    "hypoid-verification", "meshing", "fourier",
+    "dynamics-sweep-chunk", "dynamics-sweep", "dynamics-response",
+})
+
 
 class ArtefactError(ValueError):
     """An artefact is missing, malformed or lacks required metadata."""
@@ -92,12 +100,14 @@ def write_artefact(
     config_section: Mapping | None = None,
     inputs: Iterable[str | os.PathLike] = (),
     references: str = "",
-    kind: str = "",
+    kind: str,
 ) -> Path:
     """Write ``ds`` to ``path`` atomically with CF and provenance attributes.
 
-    ``kind`` names the artefact schema (e.g. ``"meshing"``) so readers can check it.
+    ``kind`` names the artefact schema, one of :data:`ARTEFACT_KINDS` (e.g. ``"meshing"``), so
+    readers can check it.
     """
+    _check_kind(kind)
     path = Path(path)
     check_metadata(ds)
     inputs = [Path(p) for p in inputs]
@@ -160,11 +170,19 @@ def write_atomic(path: str | os.PathLike, write: Callable[[str], None]) -> Path:
     return path
 
 
+def _check_kind(kind: str) -> None:
+    if kind not in ARTEFACT_KINDS:
+        raise ValueError(f"unknown artefact kind {kind!r}; known: {', '.join(sorted(ARTEFACT_KINDS))}")
+
+
 def read_artefact(path: str | os.PathLike, kind: str | None = None) -> xr.Dataset:
     """Load an artefact fully into memory (the file is closed on return).
 
-    With ``kind`` given, the file must have been written with that schema name.
+    With ``kind`` given (one of :data:`ARTEFACT_KINDS`), the file must have been written with
+    that schema name.
     """
+    if kind is not None:
+        _check_kind(kind)
     path = Path(path)
     if not path.is_file():
         raise ArtefactError(f"artefact not found: {path}")

@@ -706,7 +706,7 @@ def member_inertia(gear: SpurGear, n: int = 400) -> tuple[float, float]:
 # ----------------------------------------------------------------------------------------------
 # the spur geometry artefact: builder and readers
 # ----------------------------------------------------------------------------------------------
-GEOMETRY_KIND = "spur_geometry"
+GEOMETRY_KIND = "spur-geometry"
 
 
 def grid_start_radius(pair: SpurPair, member: str, sap_margin: float) -> float:

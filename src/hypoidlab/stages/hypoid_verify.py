@@ -26,7 +26,7 @@ from ..contact.hypoid_mesh import reciprocity_measures
 from ..io import ArtefactError, read_artefact, variable, write_artefact
 from ._common import ACCEPTANCE_FLAGS, add_params_argument, stage_params
 
-KIND = "hypoid_verification"
+KIND = "hypoid-verification"
 SCHEMA = "hypoid_verify"
 REFERENCES = ("Maxwell-Betti reciprocal theorem: Timoshenko & Goodier, Theory of Elasticity (1970) "
               "sec. 93; TVMS of the LTCA: Wang et al., Adv. Mech. Eng. 16 (2024), "

@@ -23,7 +23,7 @@ REFERENCES = ("Johnson K.L., Contact Mechanics, CUP 1985, §3.2 (Love's rectangl
               "Hughes T.J.R., The Finite Element Method, Dover 2000; scikit-fem (Gustafsson & "
               "McBain, JOSS 5 (2020) 2369); Andersson A., Vedmar L., J. Sound Vib. 260 (2003) 195-212 "
               "(FE/half-space split of tooth compliance)")
-KIND = "spur_compliance"
+KIND = "spur-compliance"
 
 
 def add_arguments(parser):
@@ -117,7 +117,7 @@ def run(args):
         if not 0.25 <= args.refinement <= 4:
             raise ConfigError(f"--refinement must be in [0.25, 4], got {args.refinement}")
         params["refinement"] = float(args.refinement)
-    geometry_ds = read_artefact(args.geometry, kind="spur_geometry")
+    geometry_ds = read_artefact(args.geometry, kind="spur-geometry")
     t0 = time.perf_counter()
     ds = compliance_dataset(geometry_ds, params)
     ds.attrs["wall_time_total"] = time.perf_counter() - t0

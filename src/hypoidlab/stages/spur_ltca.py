@@ -174,8 +174,8 @@ def run(args):
     from ..meshing import validate_meshing
 
     params = stage_params(args, "spur_ltca")
-    geometry_ds = read_artefact(args.geometry, kind="spur_geometry")
-    compliance_ds = read_artefact(args.compliance, kind="spur_compliance")
+    geometry_ds = read_artefact(args.geometry, kind="spur-geometry")
+    compliance_ds = read_artefact(args.compliance, kind="spur-compliance")
     for key in ("pinion_mass", "gear_mass", "pinion_inertia", "gear_inertia"):
         if key not in geometry_ds.attrs:
             raise ArtefactError(f"{args.geometry}: missing attribute '{key}'")

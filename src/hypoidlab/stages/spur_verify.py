@@ -36,7 +36,7 @@ REFERENCES = (
     "1970 Theory of Elasticity (plane stress/strain, annulus torsion)"
 )
 
-KIND = "spur_verification"
+KIND = "spur-verification"
 
 
 # ----------------------------------------------------------------------------------------------
@@ -626,7 +626,7 @@ def run(args):
     from ._common import stage_params
 
     params = stage_params(args, "spur_verify")
-    geo = read_artefact(args.geometry, kind="spur_geometry")
+    geo = read_artefact(args.geometry, kind="spur-geometry")
     mesh = validate_meshing(read_artefact(args.meshing, kind=MESHING_KIND), args.meshing)
     refined = validate_meshing(read_artefact(args.meshing_refined, kind=MESHING_KIND), args.meshing_refined)
     pair = load_pair(geo)
