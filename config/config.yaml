@@ -156,6 +156,7 @@ fourier:
   selection:
     rule: r2_threshold
     r2_threshold: 0.999
+    fallback: adjusted_r2_max   # when no order reaches the threshold (docs/fourier.md)
   kept_orders: [2, 8]
   plot_loads: [500, 1000, 2000]
 dynamics:

@@ -134,25 +134,37 @@ def test_threshold_is_inclusive_and_monotone():
     assert fourier.select_order(r2, adj, "r2_threshold", r2[0])[0] == 1
 
 
-def test_unreached_threshold_takes_max_order_and_flags():
-    # a square wave never reaches R² = 0.999 with 10 harmonics
+def test_unreached_threshold_falls_back_and_flags():
+    # a square wave never reaches R² = 0.999 with 10 harmonics; it has odd harmonics only, so
+    # the 10th adds nothing and costs a degree of freedom: the adjusted R² peaks at 9
     psi = uniform_phase(128)
     y = np.where(np.sin(psi) >= 0, 1.0, 0.0)
     fits = fourier.fit_orders(psi, y, 10)
     r2 = np.array([f.r2 for f in fits])
     adj = np.array([f.adj_r2 for f in fits])
     assert r2.max() < 0.999
-    assert fourier.select_order(r2, adj, "r2_threshold", 0.999) == (10, False)
+    assert fourier.select_order(r2, adj, "r2_threshold", 0.999) == (9, False)
+    assert fourier.select_order(r2, adj, "r2_threshold", 0.999, "max_order") == (10, False)
+    with pytest.raises(fourier.FourierError, match="unknown order-selection fallback 'bic'"):
+        fourier.select_order(r2, adj, "r2_threshold", 0.999, "bic")
+
+
+def test_fallback_does_not_fit_the_noise():
+    # three harmonics plus 1 % noise (1 − R² ≈ 1.2e-3 at n = 3, 0.9e-3 at 10): a threshold the
+    # noise puts out of reach takes the 3 true harmonics, not the 7 noise harmonics after them
+    r2, adj = three_harmonic_r2(noise=0.01)
+    assert r2.max() < 0.99999
+    assert fourier.select_order(r2, adj, "r2_threshold", 0.99999) == (3, False)
+    assert fourier.select_order(r2, adj, "r2_threshold", 0.99999, "max_order") == (10, False)
 
 
 def test_adjusted_r2_rule_with_noise():
     r2, adj = three_harmonic_r2(noise=0.01)
-    n, met = fourier.select_order(r2, adj, "adjusted_r2_max", 0.999)
-    assert n == int(np.nanargmax(adj)) + 1 and n >= 3
-    assert met == (r2[n - 1] >= 0.999)
+    assert fourier.select_order(r2, adj, "adjusted_r2_max", 0.999) == (3, False)
+    assert fourier.select_order(r2, adj, "adjusted_r2_max", 0.998) == (3, True)
     # more harmonics fit noise: R² keeps growing, adjusted R² is penalised
     assert np.all(np.diff(r2) >= -1e-15)
-    assert adj[-1] < adj[2] + 1e-4
+    assert np.all(adj[3:] < adj[2])
     with pytest.raises(fourier.FourierError, match="unknown order-selection rule"):
         fourier.select_order(r2, adj, "aic")
 
@@ -192,17 +204,19 @@ K_A = {500.0: [0.08e8, 0.02e8, 0.01e8], 1000.0: [0.1e8, -0.03e8, 0.005e8], 2000.
 K_B = {500.0: [-0.05e8, 0.01e8, 0.004e8], 1000.0: [0.06e8, 0.01e8, -0.002e8], 2000.0: [0.0, 0.0, 0.0]}
 
 
-def synthetic_meshing(n_roll=40):
-    roll = np.linspace(0.0, mesh_period(Z1), n_roll, endpoint=False)
+A6 = 1e-6 * np.array([8.0, -3.0, 1.5, 0.6, 0.3, 0.15])
+B6 = 1e-6 * np.array([2.0, 1.0, -0.8, 0.4, -0.2, 0.1])
+
+
+def synthetic_meshing(n_roll=40, roll_start=0.0):
+    roll = roll_start + np.linspace(0.0, mesh_period(Z1), n_roll, endpoint=False)
     psi = Z1 * roll
     shapes = {"load": len(LOADS), "roll": n_roll, "pair": 3, "xyz": 3}
     data = {name: np.ones([shapes[d] for d in dims]) for name, (dims, _, _) in VARIABLES.items()}
     data["tvms"] = np.stack([series(psi, 3e8 + 1e5 * t, np.array(K_A[t]), np.array(K_B[t]))
                              for t in LOADS])
     # LTE: a 6-harmonic series (rad), mean growing with load
-    a6 = 1e-6 * np.array([8.0, -3.0, 1.5, 0.6, 0.3, 0.15])
-    b6 = 1e-6 * np.array([2.0, 1.0, -0.8, 0.4, -0.2, 0.1])
-    data["lte"] = np.stack([series(psi, -1e-8 * t, a6 * t / 1000, b6) for t in LOADS])
+    data["lte"] = np.stack([series(psi, -1e-8 * t, A6 * t / 1000, B6) for t in LOADS])
     data["lambda_gear"] = np.full((len(LOADS), n_roll), 0.09)
     data["lambda_pinion"] = np.full((len(LOADS), n_roll), 0.02)
     attrs = dict(z_pinion=Z1, z_gear=41, pinion_axis=[1.0, 0, 0], gear_axis=[0, 1.0, 0],
@@ -236,8 +250,9 @@ def test_stage_on_synthetic_meshing(tmp_path):
     assert ds["tvms_cos"].attrs["units"] == "N m-1" and ds["lte_sin"].attrs["units"] == "rad"
     # 2000 N m has a pure 1st harmonic; the others need 3 harmonics
     assert ds["tvms_selected_order"].values.tolist() == [3, 3, 1]
-    assert ds["lte_selected_order"].values.tolist()[-1] <= 6
-    assert ds["tvms_threshold_met"].values.tolist() == [1, 1, 1]
+    # the 6-harmonic LTE: the 6th harmonic holds less than 1e-3 of its variance
+    assert ds["lte_selected_order"].values.tolist() == [5, 5, 5]
+    assert ds["tvms_threshold_met"].values.tolist() == ds["lte_threshold_met"].values.tolist() == [1, 1, 1]
     for l, t in enumerate(LOADS):
         np.testing.assert_allclose(ds["tvms_cos"].values[l, 7, :3], K_A[t], atol=1e-10 * 3e8)
         np.testing.assert_allclose(ds["tvms_sin"].values[l, 7, :3], K_B[t], atol=1e-10 * 3e8)
@@ -301,10 +316,25 @@ def test_check_params_direct():
         fourier.check_params(p, 8, "hypoid.ltca.n_roll")
 
 
+def test_stage_phase_is_that_of_the_roll_angle(tmp_path):
+    """The study's roll grid starts off zero (−0.355 rad in the hypoid artefact): the series is in
+    ψ = z1·φ1 of the stored roll angle, so the coefficients come back as generated, for TVMS and
+    LTE alike."""
+    rc, out = run_stage(tmp_path, synthetic_meshing(roll_start=-0.355))
+    assert rc == 0
+    ds = read_artefact(out, kind="fourier")
+    for l, t in enumerate(LOADS):
+        np.testing.assert_allclose(ds["tvms_cos"].values[l, 7, :3], K_A[t], atol=1e-10 * 3e8)
+        np.testing.assert_allclose(ds["tvms_sin"].values[l, 7, :3], K_B[t], atol=1e-10 * 3e8)
+        np.testing.assert_allclose(ds["lte_cos"].values[l, 7, :6], A6 * t / 1000, atol=1e-12 * 1e-5)
+        np.testing.assert_allclose(ds["lte_sin"].values[l, 7, :6], B6, atol=1e-12 * 1e-5)
+        np.testing.assert_allclose(ds["lte_mean"].values[l, 7], -1e-8 * t, atol=1e-17)
+
+
 def test_stage_reads_only_meshing_kind(tmp_path, capsys):
     ds = synthetic_meshing()
     src = tmp_path / "other.nc"
-    write_artefact(ds, src, title="x", stage="test", kind="tca")
+    write_artefact(ds, src, title="x", stage="test", kind="hypoid-tca")
     with pytest.raises(ArtefactError, match="expected a 'meshing' artefact"):
         read_artefact(src, kind="meshing")
     rc = main(["fourier", "--params", "{}", "--meshing", str(src), "--out", str(tmp_path / "o.nc"),

@@ -1,7 +1,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
-  Section 'fourier': truncated Fourier fits of the mesh stiffness (tvms) and the loaded
-  transmission error (lte) of a meshing artefact over one mesh cycle, and the selection of the
+  Section 'fourier': truncated Fourier fits of the mesh stiffness (tvms) and the loaded and
+  unloaded transmission errors (lte, ute) of a meshing artefact over one mesh cycle, and the selection of the
   series order (docs/fourier.md).
 type: object
 additionalProperties: false
@@ -32,8 +32,17 @@ properties:
         enum: [r2_threshold, adjusted_r2_max]
         default: r2_threshold
         description: >
-          r2_threshold = smallest order with R² >= r2_threshold (max_order, flagged, if none);
-          adjusted_r2_max = order of the largest adjusted R² (dimensionless)
+          r2_threshold = smallest order with R² >= r2_threshold (if none: chosen by fallback,
+          flagged); adjusted_r2_max = order of the largest adjusted R² (dimensionless)
+      fallback:
+        type: string
+        enum: [adjusted_r2_max, max_order]
+        default: adjusted_r2_max
+        description: >
+          order taken by rule r2_threshold when no order reaches r2_threshold (flagged):
+          adjusted_r2_max = order of the largest adjusted R² (the smallest residual variance
+          SS_res/(N - p)); max_order = the largest fitted order, which also fits the noise
+          (dimensionless)
       r2_threshold:
         type: number
         exclusiveMinimum: 0

@@ -29,9 +29,11 @@ Amplitude / initial-phase form (this module's convention, used in tables and doc
     φ_i = atan2(y_ai, y_bi)     (so y_ai = A_i sin φ_i, y_bi = A_i cos φ_i).
 
 Order selection (:func:`select_order`): rule ``"r2_threshold"`` (default) takes the smallest n
-with R² ≥ threshold; if no order up to the largest fitted one reaches it, the largest order is
-taken and flagged. Rule ``"adjusted_r2_max"`` takes the order of the largest adjusted R²
-(smallest n on ties), flagged when its R² is below the threshold.
+with R² ≥ threshold; if no order up to the largest fitted one reaches it, the order is chosen by
+the fallback and flagged: ``"adjusted_r2_max"`` (default; the order of the largest adjusted R²,
+i.e. of the smallest unbiased residual variance SS_res/(N − p)) or ``"max_order"`` (the largest
+fitted order, which with noisy data also fits the noise). Rule ``"adjusted_r2_max"`` takes the
+order of the largest adjusted R² (smallest n on ties), flagged when its R² is below the threshold.
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ import numpy as np
 from .config import ConfigError
 
 RULES = ("r2_threshold", "adjusted_r2_max")
+FALLBACKS = ("adjusted_r2_max", "max_order")
 
 
 class FourierError(ValueError):
@@ -218,25 +221,32 @@ def evaluate(mean, cos, sin, phase, derivative: int = 0, omega: float = 1.0) -> 
     return -omega**2 * ((c * i**2) @ cos + (s * i**2) @ sin)
 
 
-def select_order(r2, adj_r2, rule: str = "r2_threshold", threshold: float = 0.999) -> tuple[int, bool]:
+def select_order(r2, adj_r2, rule: str = "r2_threshold", threshold: float = 0.999,
+                 fallback: str = "adjusted_r2_max") -> tuple[int, bool]:
     """(selected order n, threshold_met) from R² and adjusted R² of the orders 1..N.
 
     ``r2[k]``, ``adj_r2[k]`` belong to order k + 1. ``threshold_met`` is R²(n) ≥ threshold
-    (inclusive); with rule "r2_threshold" and no order reaching it, n = N is returned with False.
+    (inclusive). With rule "r2_threshold" and no order reaching it, the ``fallback`` chooses n
+    (returned with False): "adjusted_r2_max" the order of the largest adjusted R², "max_order" N.
     """
     r2 = np.asarray(r2, dtype=float)
     adj_r2 = np.asarray(adj_r2, dtype=float)
     if r2.ndim != 1 or r2.size == 0 or adj_r2.shape != r2.shape:
         raise FourierError("r2 and adj_r2 must be non-empty 1-D arrays of equal length")
-    if rule == "r2_threshold":
-        hit = np.flatnonzero(r2 >= threshold)
-        n = int(hit[0]) + 1 if hit.size else r2.size
-    elif rule == "adjusted_r2_max":
+    if rule not in RULES:
+        raise FourierError(f"unknown order-selection rule '{rule}' (allowed: one of {list(RULES)})")
+    if fallback not in FALLBACKS:
+        raise FourierError(f"unknown order-selection fallback '{fallback}' "
+                           f"(allowed: one of {list(FALLBACKS)})")
+    hit = np.flatnonzero(r2 >= threshold)
+    if rule == "r2_threshold" and hit.size:
+        n = int(hit[0]) + 1
+    elif rule == "r2_threshold" and fallback == "max_order":
+        n = r2.size
+    else:
         if np.all(np.isnan(adj_r2)):
             raise FourierError("adjusted R² is undefined for every order (no residual degrees of freedom)")
         n = int(np.nanargmax(adj_r2)) + 1
-    else:
-        raise FourierError(f"unknown order-selection rule '{rule}' (allowed: one of {list(RULES)})")
     return n, bool(r2[n - 1] >= threshold)
 
 

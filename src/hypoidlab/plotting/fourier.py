@@ -73,7 +73,8 @@ def plot_fits(mesh: xr.Dataset, coeffs: xr.Dataset, quantity: str, loads=None, n
     styles = ("--", ":", "-.", (0, (5, 1, 1, 1)), (0, (1, 1)), (0, (3, 1, 1, 1, 1, 1)))
     for ax, l in zip(axes.flat, idx):
         load = float(coeffs["load"].values[l])
-        ml = int(np.argmin(np.abs(mesh["load"].values - load)))
+        ml = load_index(mesh["load"].values, load, "meshing artefact",
+                        " (the Fourier coefficients were fitted to another meshing artefact)")
         ax.plot((roll - roll[0]) / period, factor * mesh[quantity].values[ml], "o", color=COLOURS[0],
                 mfc="none", ms=3, label="LTCA data")
         orders, sel = shown_orders(coeffs, quantity, l)

@@ -2,7 +2,7 @@
 
 Reads a meshing artefact (spur or hypoid, one mesh cycle per load), fits the truncated series
 y(ψ) = y_m + Σ_{i≤n} [y_ai cos iψ + y_bi sin iψ] of the mesh phase ψ = z1·φ1 (φ1 the pinion roll
-angle) to `tvms` (N/m) and `lte` (rad) for every order n = 1..max_order, and writes the
+angle) to `tvms` (N/m), `lte` and `ute` (rad) for every order n = 1..max_order, and writes the
 coefficients with R², adjusted R², RMS residual and the selected order (netCDF), plus the tables
 of the selected-order coefficients (CSV: stiffness in N/m, transmission error in µrad).
 """
@@ -81,7 +81,8 @@ def fit_quantity(phase: np.ndarray, values: np.ndarray, params: dict) -> dict[st
         if worst > DFT_TOLERANCE:
             raise RuntimeError(f"least-squares and DFT coefficients differ by {worst:.3g} (relative) at load "
                                f"index {l}: the fit is numerically unreliable")
-        n, met = fourier.select_order(out["r2"][l], out["adj_r2"][l], sel["rule"], sel["r2_threshold"])
+        n, met = fourier.select_order(out["r2"][l], out["adj_r2"][l], sel["rule"], sel["r2_threshold"],
+                                      sel["fallback"])
         out["selected_order"][l], out["threshold_met"][l] = n, met
     out["amplitude"], out["phase"] = fourier.amplitude_phase(out["cos"], out["sin"])
     return out
@@ -139,6 +140,7 @@ def build_dataset(mesh: xr.Dataset, params: dict) -> xr.Dataset:
                                    "phi_i = atan2(cos_i, sin_i)",
         selection_rule=params["selection"]["rule"],
         r2_threshold=float(params["selection"]["r2_threshold"]),
+        selection_fallback=params["selection"]["fallback"],
         n_roll=int(mesh.sizes["roll"]),
     )
     return xr.Dataset(data, coords=coords, attrs=attrs)
