@@ -179,9 +179,14 @@ def lle_figure(sweeps: list):
     return fig
 
 
-def spectra_figure(responses: list, max_order: float = 6.5, floor: float = 1e-8):
+def spectra_figure(responses: list, max_order: float | None = None, floor: float = 1e-8):
     """Amplitude spectra of x_n (mesh orders, mean removed) per load (rows) and ω_h (columns),
-    amplitudes below ``floor`` (round-off of a periodic response) not shown."""
+    amplitudes below ``floor`` (round-off of a periodic response) not shown. The axis ends at
+    ``max_order`` multiples of the mesh frequency; by default half an order above the highest
+    harmonic of the responses' stiffness and TE series (attributes ``tvms_order``, ``te_order``),
+    so every forced line is on it."""
+    if max_order is None:
+        max_order = max(int(ds.attrs[k]) for ds in responses for k in ("tvms_order", "te_order")) + 0.5
     n_w = responses[0].sizes["omega_h"]
     fig, axes = plt.subplots(len(responses), n_w, figsize=(DOUBLE_COLUMN, 1.7 * len(responses)),
                              squeeze=False)

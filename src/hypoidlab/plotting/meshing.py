@@ -268,18 +268,21 @@ def plot_pressure(ds, load, positions=None):
 
 def plot_ced_check(ds):
     """CED from the TE vs the CED from the contact displacements: cycle means over load and the
-    discrepancies (load-centre displacements with their two parts, and the patch average)."""
+    discrepancies (load-centre displacements with their two parts, and the patch average); one
+    colour per CED in both panels."""
     fig, axes = plt.subplots(1, 2, figsize=(DOUBLE_COLUMN, 3.2), layout="none")  # tight_layout below
     T = ds["load"].values
     has_centre = "ced_contact" in ds
-    axes[0].plot(T, ds["ced"].values.mean(1) * TO_MICROMETRE, "-o", ms=3, label=r"from TE, $\lambda_g\theta$")
+    axes[0].plot(T, ds["ced"].values.mean(1) * TO_MICROMETRE, "-o", ms=3, color=COLOURS[0],
+                 label=r"from TE, $\lambda_g\theta$")
     if "ced_te_pairs" in ds:
         axes[0].plot(T, ds["ced_te_pairs"].values.mean(1) * TO_MICROMETRE, "--^", ms=3,
-                     label="from each pair's own TE")
+                     color=COLOURS[5], label="from each pair's own TE")
     if has_centre:
         axes[0].plot(T, ds["ced_contact"].values.mean(1) * TO_MICROMETRE, "-D", ms=3,
-                     label="displacement at load centres")
-    axes[0].plot(T, ds["ced_node"].values.mean(1) * TO_MICROMETRE, "-s", ms=3, label="patch average (work)")
+                     color=COLOURS[1], label="displacement at load centres")
+    axes[0].plot(T, ds["ced_node"].values.mean(1) * TO_MICROMETRE, "-s", ms=3, color=COLOURS[2],
+                 label="patch average (work)")
     axes[0].set_xlabel("gear torque (N m)")
     axes[0].set_ylabel("mean CED (µm)")
     axes[0].legend(fontsize="small")
