@@ -1,6 +1,7 @@
 """Face-milling generation: blade profile, gear placement from the blank, meshing equation,
 settings summaries, flank grids and their error checks."""
 
+import warnings
 from dataclasses import replace
 from pathlib import Path
 
@@ -158,8 +159,14 @@ def test_flank_grids_meshing_residual_and_geometry(f3):
         g = M.formate_gear_generator(pair, side, edge_radius=0.3e-3)
         p = M.mismatch_cutter(M.conjugate_pinion_generator(pair, g, side), 2e-3, a_p=-1.0)
         gg, _, _ = S.flank_grid(g, pair.gear, "gear", side, 9, 11)
-        gp, X, info = S.flank_grid(p, pair.pinion, "pinion", side, 9, 11, u1=0.97, root_lift=clearance,
-                                   depth_for_lift=pair.pinion.h_fm + pair.pinion.h_am, max_lifts=8)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            gp, X, info = S.flank_grid(p, pair.pinion, "pinion", side, 9, 11, u1=0.97, root_lift=clearance,
+                                       depth_for_lift=pair.pinion.h_fm + pair.pinion.h_am, max_lifts=8)
+        # a reduced grid is announced (this mismatched coast pinion needs two retries), a full one not
+        said = [str(w.message) for w in caught if "grid reduced" in str(w.message)]
+        assert (info["width_factor"] < 1.0) == bool(said) == (side == "coast")
+        assert side == "drive" or ("after 2 retries" in said[0] and "Newton did not converge" in said[0])
         # the equation of meshing holds at every generated node
         assert np.max(meshing_residual(p, X)) <= 1e-9
         # nodes lie on the targeted projected positions and inside the blank
@@ -170,11 +177,14 @@ def test_flank_grids_meshing_residual_and_geometry(f3):
         assert np.allclose(zR[..., 0], z, atol=1e-10) and np.allclose(zR[..., 1], R, atol=1e-10)
         assert np.allclose(np.linalg.norm(gp.normal, axis=-1), 1.0)
         grids[side] = (gg, gp)
-        # gear convex on the drive side, concave on the coast side (lengthwise curvature)
-        if side == "drive":
-            assert np.median(gg.kappa1) > 0
-        else:
-            assert np.median(gg.kappa2) < 0
+        # the formate gear flank is the cutter's cone: straight along the blade, and lengthwise
+        # the normal curvature of a cone, cos(alpha)/rho (rho the distance from the cutter axis,
+        # within a few % of the blade's point radius r_t over the flank): convex on the drive
+        # side (kappa1 > 0), concave on the coast side (kappa2 < 0), the other one ~0
+        ref = np.cos(g.blade.alpha) / g.blade.r_t
+        bent, straight = (gg.kappa1, gg.kappa2) if side == "drive" else (-gg.kappa2, gg.kappa1)
+        assert 0.94 < bent.min() / ref and bent.max() / ref < 1.06
+        assert np.max(np.abs(straight)) < 0.01 * ref
     for k, member in enumerate(("gear", "pinion")):
         assert S.check_not_pointed(grids["drive"][k], grids["coast"][k], member) > 0
         d, c = grids["drive"][k], grids["coast"][k]

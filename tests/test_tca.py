@@ -172,7 +172,18 @@ def test_stages_write_consistent_artefacts(tmp_path, monkeypatch, capsys):
                  "--out", other]) == 2
     assert main(["surfaces", "--params", params, "--case", str(TRUCK), "--settings", s, "--out", other]) == 2
     assert "was made from iso23509_F3_hypoid.yaml, not from the case" in capsys.readouterr().err
+    # surfaces generated from other settings of the same gear are refused too
+    from hypoidlab.io import read_artefact, write_artefact
+
+    s2 = tmp_path / "settings2.nc"
+    write_artefact(read_artefact(s), s2, title="the same settings, another file", stage="test",
+                   inputs=[F3], kind="hypoid-settings")
+    assert main(["tca", "--params", params, "--case", str(F3), "--settings", str(s2), "--surfaces", f,
+                 "--out", other]) == 2
+    assert "not from the settings artefact" in capsys.readouterr().err
     assert not (tmp_path / "other.nc").exists()
+    with xr.open_dataset(t) as tc:  # the analysed mounting is recorded (none here)
+        assert [tc.attrs[f"assembly_{k}"] for k in ("dE_m", "dP_m", "dG_m", "dSigma_rad")] == [0.0] * 4
     # a TE envelope with gaps (one pair's contact spans less than a mesh cycle): the amplitude is
     # NaN, not the peak-to-peak of the covered positions; the coarse conjugate coast flank has such
     # gaps (line contact: no tangency solution at most positions)

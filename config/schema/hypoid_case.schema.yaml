@@ -369,9 +369,6 @@ properties:
   machine_settings:
     type: object
     description: face-milling machine settings; validated by the machine-settings stage
-  tca:
-    type: object
-    description: options of the unloaded tooth contact analysis; validated by that stage
   design_targets:
     type: object
     additionalProperties: false

@@ -11,6 +11,8 @@ pressures, and the contact points on the gear's projected tooth plane.
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
 from ..io import ArtefactError, read_artefact, require_made_from, write_artefact
@@ -341,14 +343,20 @@ def run(args):
     if args.tca:
         import xarray as xr
 
-        extra = tca_comparison(read_artefact(args.tca, kind="hypoid-tca"), params["side"], ds["roll"].values,
-                               pair.pinion.z)
+        tca_ds = read_artefact(args.tca, kind="hypoid-tca")
+        extra = tca_comparison(tca_ds, params["side"], ds["roll"].values, pair.pinion.z)
         ds = ds.assign({k: xr.Variable(dims, v, {"units": u, "long_name": n})
                         for k, (dims, v, u, n) in extra.items()})
         d = ds["ute"].values - ds["ute_tca"].values
         ds.attrs["ute_tca_max_difference"] = float(np.max(np.abs(d - d.mean())))
         ds.attrs["ute_tca_mean_offset"] = float(d.mean())
         inputs.append(args.tca)
+        errors = {k: float(v) for k, v in tca_ds.attrs.items() if k.startswith("assembly_")}  # stage tca
+        if any(errors.values()):
+            ds.attrs.update({f"tca_{k}": v for k, v in errors.items()})
+            print("hypoid-ltca: warning: the TCA artefact analyses the pair with assembly errors "
+                  f"({', '.join(f'{k} = {v:.4g}' for k, v in errors.items())}), this LTCA the pair "
+                  "without: ute_tca and tca_path belong to another mounting than ute", file=sys.stderr)
     write_artefact(ds, args.out, title="hypoid loaded tooth contact analysis (meshing characteristics)",
                    stage="hypoid-ltca", config_section=params,
                    inputs=inputs,

@@ -14,7 +14,7 @@ from ..io import write_artefact
 from ._common import add_params_argument, stage_params
 
 #: the keys of hypoid.geometry this stage reads
-CONFIG_KEYS = ("synthesis_iterations", "pinion_top_fraction")
+CONFIG_KEYS = ("synthesis_iterations", "pinion_top_fraction", "root_margin")
 
 
 def add_arguments(parser):
@@ -48,7 +48,8 @@ def run(args):
                              settings["pinion"]["edge_radius"] * 1e-3)
     design = design_settings(pair, settings, case.get("design_targets"),
                              iterations=params["synthesis_iterations"],
-                             pinion_top=params["pinion_top_fraction"])
+                             pinion_top=params["pinion_top_fraction"],
+                             root_margin=params["root_margin"])
     ds = settings_dataset(pair, design)
     keys = ("d_radius", "a_p", "roll_C", "roll_D", "path_angle", "ellipse_length", "te_amplitude", "te2",
             "target_path_angle", "target_ellipse_length", "target_te_amplitude", "envelope_amplitude",

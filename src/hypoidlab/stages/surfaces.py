@@ -58,7 +58,9 @@ def build_surfaces(pair, gens, params):
                                     width=(wk * pair.pinion.b_toe, wk * pair.pinion.b_heel),
                                     root_lift=info["root_lift"])
             ease[side] = ((conj.position - grid.position) * conj.normal).sum(-1)
-        except GenerationError:
+        except GenerationError as exc:
+            print(f"surfaces: warning: no {side} ease-off (the exact conjugate pinion flank cannot be "
+                  f"gridded on the pinion's bounds: {exc}); stored as NaN", file=sys.stderr)
             ease[side] = np.full(grid.shape, np.nan)
     for member in ("gear", "pinion"):
         check_not_pointed(out[(member, "drive")][0], out[(member, "coast")][0], member)

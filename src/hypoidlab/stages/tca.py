@@ -19,6 +19,14 @@ from ._common import add_params_argument, stage_params
 CONFIG_KEYS = ("tca", "assembly_errors", "sensitivity")
 
 
+def assembly_error_attrs(errors: dict) -> dict:
+    """The analysed pair's assembly errors (config ``hypoid.geometry.assembly_errors``, mm / deg)
+    as SI attributes of the TCA artefact."""
+    out = {f"assembly_{k}_m": float(errors.get(k, 0.0)) * 1e-3 for k in ("dE", "dP", "dG")}
+    out["assembly_dSigma_rad"] = float(np.radians(errors.get("dSigma", 0.0)))
+    return out
+
+
 def add_arguments(parser):
     add_params_argument(parser, "hypoid.geometry")
     parser.add_argument("--case", required=True, help="hypoid case file")
@@ -43,6 +51,7 @@ def run(args):
     surf = read_artefact(args.surfaces, kind="hypoid-surfaces")
     require_made_from(settings, args.settings, args.case, "case")
     require_made_from(surf, args.surfaces, args.case, "case")
+    require_made_from(surf, args.surfaces, args.settings, "settings artefact")
     gens = generators_from_dataset(settings)
     parts = []
     for side in SIDES:
@@ -121,7 +130,8 @@ def run(args):
                      pinion_pitch_angle=float(pair.pinion.delta),
                      ellipse_elastic_approach_m=params["tca"]["elastic_approach"] * 1e-6,
                      vh_length_step_m=params["sensitivity"]["length_step"] * 1e-3,
-                     vh_angle_step_rad=float(np.radians(params["sensitivity"]["angle_step"])))
+                     vh_angle_step_rad=float(np.radians(params["sensitivity"]["angle_step"])),
+                     **assembly_error_attrs(params["assembly_errors"]))
     write_artefact(out, args.out, title="hypoid unloaded tooth contact analysis", stage="tca",
                    config_section=params, inputs=[args.case, args.settings, args.surfaces],
                    kind="hypoid-tca", references="Litvin & Fuentes 2004 ch. 9, 21; docs/hypoid_geometry.md")

@@ -623,7 +623,7 @@ def summary_from_generator(gen: Generator) -> MachineSummary:
         d, e = aw @ w, zc @ w
         tpar = (b * e - d) / (1 - b * b) if abs(1 - b * b) > 1e-12 else 0.0
         base = ow + tpar * aw
-        base = Oc + ((base - Oc) - ((base - Oc) @ zc) * zc)  # project onto the cutter axis line
+        base = Oc + ((base - Oc) - ((base - Oc) @ zc) * zc)  # project into the tip plane (through Oc, ⟂ zc)
     M = base + ((Oc - base) @ zc) * zc  # machine centre on the cradle axis, in the tip plane
     xm = aw - (aw @ zc) * zc
     if np.linalg.norm(xm) < 1e-9:

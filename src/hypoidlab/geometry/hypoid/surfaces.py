@@ -21,6 +21,8 @@ pinion's envelope of its cutter's tip edge arc) are separate grids, :func:`fille
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from ..grid import FlankGrid, principal_curvatures, tributary_area
@@ -160,9 +162,11 @@ def flank_grid(gen: Generator, mb: MemberBlank, member: str, side: str, nu: int,
     ``max_lifts`` times and the lift used is returned (the real pinion cutter's tip cuts the
     region below: its fillet is sampled separately by :func:`fillet_grid`). Each retry also moves
     the top row down by 1 % of the depth and shrinks the face width by 2 % (envelope singular near
-    the tip corners).
+    the tip corners). A retried grid is announced by a RuntimeWarning naming the reductions and
+    the first failure (an undercut among them); ``info`` records them.
     """
     toe, heel = width if width is not None else (mb.b_toe, mb.b_heel)
+    first_failure = ""
     for attempt in range(max_lifts + 1):
         lift = root_lift + 0.05 * depth_for_lift * attempt
         wk = 1.0 - 0.02 * attempt
@@ -176,9 +180,15 @@ def flank_grid(gen: Generator, mb: MemberBlank, member: str, side: str, nu: int,
             pos, nor = gen.work_point(X[..., 0], X[..., 1], psi)
             check_regular(pos, nor, u, v, f"{member} {side} flank")
             break
-        except GenerationError:
+        except GenerationError as exc:
             if attempt == max_lifts:
                 raise
+            first_failure = first_failure or str(exc)
+    if attempt:
+        raised = 0.05 * depth_for_lift * attempt
+        warnings.warn(f"{member} {side} flank: grid reduced after {attempt} retries (lower boundary "
+                      f"+{raised * 1e3:.2f} mm, top row u = {u1 - 0.01 * attempt:.2f}, face width "
+                      f"x{1.0 - 0.02 * attempt:.2f}) because {first_failure}", RuntimeWarning, stacklevel=2)
     k1, k2 = principal_curvatures(pos, nor, u, v)
     grid = FlankGrid(position=pos, normal=nor, area=tributary_area(pos), kappa1=k1, kappa2=k2,
                      u=u, v=v, member=member, side=side)

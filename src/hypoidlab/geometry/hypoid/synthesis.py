@@ -49,6 +49,9 @@ from .tca import TCA, projected_coordinates
 #: as they allow, and the achieved length is reported)
 ELLIPSE_WEIGHT = 0.05
 
+#: where the synthesis targets come from, named in its messages (see :func:`design_settings`)
+TARGET_KEYS = "synthesis targets (case design_targets, else machine_settings.pinion.targets)"
+
 
 @dataclass(frozen=True)
 class SynthesisTargets:
@@ -138,7 +141,7 @@ def synthesize_pinion(pair: PairGeometry, side: str, conj_gen: Generator, gear_g
     hard = np.abs(sol.fun[[0, 2, 3]])
     if np.max(hard) > tol:
         raise ConfigError(
-            f"machine_settings.pinion.targets ({side}): local synthesis did not reach the targets "
+            f"{TARGET_KEYS} ({side}): local synthesis did not reach the targets "
             f"(residuals {np.round(sol.fun, 4).tolist()}); path angle {np.degrees(q['path_angle']):.2f} "
             f"deg, ellipse {q['ellipse_length'] * 1e3:.2f} mm, TE amplitude "
             f"{q['te_amplitude'] * 206264.8:.2f} arcsec")
@@ -150,14 +153,14 @@ def synthesize_pinion(pair: PairGeometry, side: str, conj_gen: Generator, gear_g
 
 def envelope_amplitude(pair: PairGeometry, side: str, pin_gen: Generator, gear_gen: Generator,
                        points_per_pitch: int = 12, range_pitches: float = 1.2,
-                       pinion_top: float = PINION_TOP_FRACTION) -> float:
+                       pinion_top: float = PINION_TOP_FRACTION, root_margin: float = 0.03) -> float:
     """Peak-to-peak TE (rad) of the multi-pair TCA envelope over two mesh cycles (flanks bounded
-    as the surface grids, :func:`~hypoidlab.geometry.hypoid.surfaces.working_bounds`, the pinion
-    up to ``pinion_top`` of its depth)."""
+    as the surface grids, :func:`~hypoidlab.geometry.hypoid.surfaces.working_bounds`: the gear
+    from ``root_margin`` of its depth, the pinion up to ``pinion_top`` of its depth)."""
     from .surfaces import working_bounds
     from .tca import te_envelope
 
-    bounds = working_bounds(pair, gear_gen, pin_gen, pinion_top=pinion_top)
+    bounds = working_bounds(pair, gear_gen, pin_gen, root_margin=root_margin, pinion_top=pinion_top)
     tca = TCA(pair, side, pin_gen, gear_gen, bounds=bounds)
     pitch = 2 * np.pi / pair.pinion.z
     n_half = max(2, round(points_per_pitch * range_pitches))
@@ -172,7 +175,7 @@ def envelope_amplitude(pair: PairGeometry, side: str, pin_gen: Generator, gear_g
 
 def synthesize_pinion_global(pair: PairGeometry, side: str, conj_gen: Generator, gear_gen: Generator,
                              targets: SynthesisTargets, iterations: int = 2,
-                             pinion_top: float = PINION_TOP_FRACTION):
+                             pinion_top: float = PINION_TOP_FRACTION, root_margin: float = 0.03):
     """Local synthesis whose TE-level target is corrected so that the amplitude of the full TCA
     envelope (adjacent pairs, transfer points where the parabolas intersect, not at ±π/z1 when
     TE is asymmetric) meets ``targets.te_amplitude``: the local amplitude target is rescaled by
@@ -180,15 +183,15 @@ def synthesize_pinion_global(pair: PairGeometry, side: str, conj_gen: Generator,
     the envelope is within 2 % of the target (a warning if it is not then)."""
     local = targets
     gen, rep = synthesize_pinion(pair, side, conj_gen, gear_gen, local)
-    amp = envelope_amplitude(pair, side, gen, gear_gen, pinion_top=pinion_top)
+    amp = envelope_amplitude(pair, side, gen, gear_gen, pinion_top=pinion_top, root_margin=root_margin)
     for _ in range(iterations):
         if abs(amp - targets.te_amplitude) < 0.02 * targets.te_amplitude:
             break
         local = replace(local, te_amplitude=local.te_amplitude * targets.te_amplitude / amp)
         gen, rep = synthesize_pinion(pair, side, conj_gen, gear_gen, local, x0=rep["x"])
-        amp = envelope_amplitude(pair, side, gen, gear_gen, pinion_top=pinion_top)
+        amp = envelope_amplitude(pair, side, gen, gear_gen, pinion_top=pinion_top, root_margin=root_margin)
     if iterations > 0 and abs(amp - targets.te_amplitude) >= 0.02 * targets.te_amplitude:
-        warnings.warn(f"machine_settings.pinion.targets ({side}): the TE envelope amplitude "
+        warnings.warn(f"{TARGET_KEYS} ({side}): the TE envelope amplitude "
                       f"{amp * 206264.8:.3f} arcsec is not within 2 % of the target "
                       f"{targets.te_amplitude * 206264.8:.3f} arcsec after {iterations} corrections",
                       RuntimeWarning, stacklevel=2)
@@ -221,7 +224,8 @@ def _explicit_generator(d: dict) -> Generator:
 
 
 def design_settings(pair: PairGeometry, settings: dict, design_targets: dict | None = None,
-                    iterations: int = 3, pinion_top: float = PINION_TOP_FRACTION) -> dict:
+                    iterations: int = 3, pinion_top: float = PINION_TOP_FRACTION,
+                    root_margin: float = 0.03) -> dict:
     """Generators of both flanks: {side: {"gear", "pinion", "pinion_conjugate": Generator,
     "report": dict}} from the validated ``machine_settings`` mapping (schema hypoid_settings).
 
@@ -232,7 +236,9 @@ def design_settings(pair: PairGeometry, settings: dict, design_targets: dict | N
     :func:`machine.mean_point_target`) places the mean point M of the synthesised flanks
     (:func:`machine.mean_contact_point`; without it M is the calculation point P). Sides not
     listed in ``synthesize_sides`` get the exact conjugate pinion flank (line contact, zero
-    transmission error). ``iterations``: TE-level corrections of :func:`synthesize_pinion_global`."""
+    transmission error). ``iterations``: TE-level corrections of :func:`synthesize_pinion_global`;
+    ``pinion_top``, ``root_margin``: the flank bounds of its TCA envelope, those the surfaces stage
+    grids (config ``hypoid.geometry``)."""
     from .machine import (
         SIDES,
         conjugate_pinion_generator,
@@ -290,7 +296,7 @@ def design_settings(pair: PairGeometry, settings: dict, design_targets: dict | N
                                        ellipse_length=t.get("ellipse_length_fraction", 0.2) * b2,
                                        te_amplitude=t.get("te_amplitude", 8.0) / 206264.806)
             pg, rep = synthesize_pinion_global(pair, side, conj, gear, targets, iterations=iterations,
-                                               pinion_top=pinion_top)
+                                               pinion_top=pinion_top, root_margin=root_margin)
             report.update({k: v for k, v in rep.items() if k != "x"})
             report.update(target_path_angle=targets.path_angle,
                           target_ellipse_length=targets.ellipse_length,
