@@ -243,7 +243,7 @@ def test_straight_bevel_tooth_is_a_cantilever_on_an_elastic_foundation():
     half-space near field removed) against Timoshenko beam (plane strain, shear factor 1.2)
     plus the Sainsot et al. (2004) gear-body foundation term. The FE model is a 3-tooth sector
     with clamped cut faces and a clamped cylinder below the rim, stiffer than the full gear body
-    of Sainsot's fit, so the band is [0.65, 1.0] (measured 0.75, see docs)."""
+    of Sainsot's fit, so the band is [0.65, 1.0] (measured 0.73, see docs)."""
     sb = SyntheticBevel(delta=math.radians(5.0), R_m=0.30, b=0.02, h_a=0.004, h_f=0.005, s_m=0.0055,
                         alpha=0.0, z=12)
     drive, coast = sb.flanks(4, 5)

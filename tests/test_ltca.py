@@ -354,14 +354,14 @@ def _stage_inputs(tmp_path, pair, sap_margin):
                             grids[tag].shape, (1e-3, 1e-3), member=tag)
         parts.append(bc.to_dataset(prefix=f"{tag}_"))
     write_artefact(xr.merge(parts), tmp_path / "compliance.nc", title="c", stage="test",
-                   kind="spur-compliance")
+                   inputs=[tmp_path / "geometry.nc"], kind="spur-compliance")
     return gds
 
 
-def test_stage_writes_valid_meshing(tmp_path, pair):
+def test_stage_writes_valid_meshing(tmp_path, pair, capsys):
     """spur-ltca end to end on the coarse geometry with a synthetic bulk compliance file."""
     from hypoidlab.cli import main
-    from hypoidlab.io import read_artefact
+    from hypoidlab.io import read_artefact, write_artefact
     from hypoidlab.meshing import VARIABLES, validate_meshing
 
     # the stand-in beam compliance is softer than the FE's: the loaded tips reach further down
@@ -382,6 +382,14 @@ def test_stage_writes_valid_meshing(tmp_path, pair):
                str(tmp_path / "geometry.nc"), "--compliance", str(tmp_path / "compliance.nc"),
                "--out", str(tmp_path / "bad.nc")])
     assert rc == 2 and not (tmp_path / "bad.nc").exists()
+    # a compliance computed for another geometry artefact is refused before any work
+    other = tmp_path / "other.nc"
+    write_artefact(gds.assign_attrs(note="another file"), other, title="g", stage="test",
+                   kind="spur-geometry")
+    rc = main(["spur-ltca", "--params", json.dumps(params), "--geometry", str(other),
+               "--compliance", str(tmp_path / "compliance.nc"), "--out", str(tmp_path / "bad.nc")])
+    assert rc == 2 and not (tmp_path / "bad.nc").exists()
+    assert "not from the geometry artefact" in capsys.readouterr().err
 
 
 def test_stage_stops_on_contact_beyond_the_flank_grids(tmp_path, pair, capsys):

@@ -218,6 +218,8 @@ def test_pointed_tooth_raises(case):
 def test_pair_checks(case):
     with pytest.raises(ConfigError, match="bore_radius"):
         spur.load_case(modified(case, pinion__bore_radius=32.0))
+    with pytest.raises(ConfigError, match="bore_radius"):  # no bore: nothing to clamp the FE body at
+        spur.load_case(modified(case, gear__bore_radius=0.0))
     with pytest.raises(ConfigError, match="tip_radius_coefficient"):
         spur.load_case(modified(case, tip_radius_coefficient=0.55))
     # large rack tip radius (short straight rack flank) and a near-rack mate: the gear tip reaches

@@ -105,8 +105,9 @@ $defs:
         description: profile-shift coefficient x (1), positive away from the gear centre
       bore_radius:
         type: number
-        minimum: 0
+        exclusiveMinimum: 0
         maximum: 5000
         description: >
-          radius of the shaft bore (mm); the body between bore and root circle is a solid disc
+          radius of the shaft bore (mm), where the FE body is clamped (> 0: a disc without a
+          bore would have no support); the body between bore and root circle is a solid disc
           (the rim thickness r_f - bore_radius must be at least one module)

@@ -899,7 +899,7 @@ def compliance_for_grid(left: np.ndarray, right: np.ndarray, grid, *, z: int, fa
     C, (sc, zc, ds, dz), t_solve, t_ops = _fe_influence(sm, grid, offsets, a_s, a_z, intorder, chunk, say)
     timing = {k: float(v) for k, v in sm.model.timing.items()}
     timing.update(solve=t_solve, loads_and_readout=t_ops)
-    if full_gear_correction > 0:
+    if full_gear_correction > 0 and n_teeth < z:  # a sector of all z teeth is the whole gear
         t4 = time.perf_counter()
         coarse = replace(spec, refinement=spec.refinement * full_gear_correction)
         diff = 0.0

@@ -802,7 +802,7 @@ def hypoid_compliance(drive, coast, *, z_teeth: int, support: Support, E: float,
     (:func:`flank_pair`); ``max_offset``: largest |offset| read out (None: every tooth of the
     sector); offsets −(n_teeth − 1)/2 … +(n_teeth − 1)/2.
     C[o] = L_oᵀ K⁻¹ L_0 (m/N, displacement along n_i positive into the material); the
-    single-body half-space patch matrix (Boussinesq, :func:`boussinesq.patch_matrix`) of the same
+    single-body half-space patch matrix (Boussinesq, :meth:`boussinesq.FlankCells.influence`) of the same
     clipped rectangles is subtracted from C[0], exactly as :func:`hypoidlab.contact.fe.compliance_for_grid`.
 
     ``full_ring_correction`` > 0 (sector models only) adds the two-level correction of the

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..io import ArtefactError, read_artefact, write_artefact
+from ..io import ArtefactError, read_artefact, require_made_from, write_artefact
 from ._common import Progress, add_params_argument, stage_params
 
 REFERENCES = (
@@ -176,6 +176,7 @@ def run(args):
     params = stage_params(args, "spur_ltca")
     geometry_ds = read_artefact(args.geometry, kind="spur-geometry")
     compliance_ds = read_artefact(args.compliance, kind="spur-compliance")
+    require_made_from(compliance_ds, args.compliance, args.geometry, "geometry artefact")
     for key in ("pinion_mass", "gear_mass", "pinion_inertia", "gear_inertia"):
         if key not in geometry_ds.attrs:
             raise ArtefactError(f"{args.geometry}: missing attribute '{key}'")
