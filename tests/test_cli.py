@@ -1,8 +1,12 @@
 """The command line: version, and the stage list of the help in workflow order."""
 
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
+
+import pytest
 
 from hypoidlab import __version__
 from hypoidlab.cli import CHAINS, _stage_modules
@@ -22,14 +26,16 @@ def test_help_lists_every_stage_once_in_workflow_order():
     assert "spur-geometry -> spur-compliance -> spur-ltca -> spur-verify" in out
 
 
-def test_sigterm_during_a_write_leaves_no_temporary_file(tmp_path):
-    """A stage cancelled with SIGTERM (Snakemake, a cluster time limit) while writing its artefact
-    exits with 143 and leaves neither the output nor the hidden temporary file."""
+@pytest.mark.parametrize("sig, status", [(signal.SIGTERM, 143), (signal.SIGINT, 130), (signal.SIGHUP, 129)])
+def test_a_signal_during_a_write_leaves_no_file(tmp_path, sig, status):
+    """A stage cancelled (Snakemake, a cluster time limit, Ctrl-C, a closed terminal) while
+    writing its artefact exits at once with 128 + signum and leaves neither the output nor the
+    hidden temporary file."""
     script = (
         "import sys, time\n"
-        "from hypoidlab.cli import exit_cleanly_on_sigterm\n"
+        "from hypoidlab.cli import stop_cleanly_on_signals\n"
         "from hypoidlab.io import write_atomic\n"
-        "exit_cleanly_on_sigterm()\n"
+        "stop_cleanly_on_signals()\n"
         "def slow(tmp):\n"
         "    open(tmp, 'w').write('half')\n"
         "    print('writing', flush=True)\n"
@@ -37,9 +43,36 @@ def test_sigterm_during_a_write_leaves_no_temporary_file(tmp_path):
         "write_atomic(sys.argv[1], slow)\n"
     )
     proc = subprocess.Popen([sys.executable, "-c", script, str(tmp_path / "out.nc")],
-                            stdout=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     assert proc.stdout.readline().strip() == "writing"
     assert len(list(tmp_path.iterdir())) == 1  # the temporary file exists while writing
+    t0 = time.perf_counter()
+    proc.send_signal(sig)
+    assert proc.wait(timeout=30) == status and time.perf_counter() - t0 < 10
+    assert list(tmp_path.iterdir()) == []
+    assert f"stopped by {sig.name}" in proc.stderr.read()
+
+
+def test_sigterm_inside_the_netcdf_library_exits(tmp_path):
+    """SIGTERM while xarray/netCDF4 writes a real artefact (0.5 s into a write of ~3 s: the signal
+    lands while the HDF5 library holds its lock; unwinding from there used to wait on that lock
+    forever): the process exits as soon as the library returns, without a file left."""
+    script = (
+        "import sys, numpy as np, xarray as xr\n"
+        "from hypoidlab.cli import stop_cleanly_on_signals\n"
+        "from hypoidlab.io import write_artefact\n"
+        "stop_cleanly_on_signals()\n"
+        "x = np.random.default_rng(0).normal(size=(200, 250, 250))\n"
+        "ds = xr.Dataset({'x': (('a', 'b', 'c'), x, {'units': '1', 'long_name': 'noise'})})\n"
+        "write_artefact(ds, sys.argv[1], title='t', stage='test', kind='fourier')\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", script, str(tmp_path / "out.nc")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not any(p.name.endswith(".tmp") for p in tmp_path.iterdir()):
+        assert time.monotonic() < deadline and proc.poll() is None
+        time.sleep(0.005)
+    time.sleep(0.5)
     proc.terminate()
-    assert proc.wait(timeout=30) == 143
+    assert proc.wait(timeout=60) == 143
     assert list(tmp_path.iterdir()) == []

@@ -22,7 +22,7 @@ import sys
 
 from . import __version__, stages
 from .config import ConfigError
-from .io import ArtefactError
+from .io import ArtefactError, stop_on_signal
 
 #: the stages in the order of the workflow's chains (the DAG: workflow/rules/*.smk)
 CHAINS = (
@@ -74,19 +74,17 @@ def build_parser(stage: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
-def _raise_system_exit(signum, frame):
-    raise SystemExit(128 + signum)
-
-
-def exit_cleanly_on_sigterm() -> None:
-    """Turn SIGTERM (Snakemake cancelling a job, a cluster scheduler's time limit) into
-    ``SystemExit(143)``, so that unwinding runs the clean-up of :func:`hypoidlab.io.write_atomic`
-    (its temporary file is removed) instead of the process dying with the file left behind."""
-    signal.signal(signal.SIGTERM, _raise_system_exit)
+def stop_cleanly_on_signals() -> None:
+    """SIGTERM (Snakemake cancelling a job, a cluster scheduler's time limit), SIGINT (Ctrl-C) and
+    SIGHUP stop the stage through :func:`hypoidlab.io.stop_on_signal`: the temporary file of an
+    artefact being written is removed and the process exits with 128 + signum (143, 130, 129),
+    without a traceback and without a file left behind."""
+    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+        signal.signal(sig, stop_on_signal)
 
 
 def main(argv: list[str] | None = None) -> int:
-    exit_cleanly_on_sigterm()
+    stop_cleanly_on_signals()
     argv = sys.argv[1:] if argv is None else list(argv)
     stage = next((a for a in argv if not a.startswith("-")), None)
     args = build_parser(stage if stage in _stage_modules() else None).parse_args(argv)

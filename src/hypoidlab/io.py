@@ -17,7 +17,9 @@ import functools
 import hashlib
 import json
 import os
+import signal
 import subprocess
+import sys
 import tempfile
 from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
@@ -140,19 +142,43 @@ def write_artefact(
                                                        encoding=encoding))
 
 
+#: temporary files that :func:`write_atomic` is writing (removed by :func:`stop_on_signal`)
+_WRITING: set[str] = set()
+
+
+def stop_on_signal(signum, frame) -> None:
+    """Signal handler of the CLI (SIGTERM, SIGINT, SIGHUP: Snakemake cancelling a job, a cluster
+    time limit, Ctrl-C): remove the temporary file of a :func:`write_atomic` in progress, if any,
+    and exit at once with status 128 + signum. The process does not unwind: a signal that arrives
+    inside the netCDF/HDF5 library or a compiled loop would otherwise leave the library's lock
+    held (the clean-up then waits on it forever) or surface as a SystemError. No file at an
+    output path is touched: an artefact is either complete (renamed) or absent."""
+    for tmp in list(_WRITING):
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+    try:
+        sys.stdout.flush()
+        print(f"hypoidlab: stopped by {signal.Signals(signum).name}", file=sys.stderr, flush=True)
+    except (OSError, ValueError):  # a closed stream, or a signal number without a name
+        pass
+    os._exit(128 + signum)
+
+
 def write_atomic(path: str | os.PathLike, write: Callable[[str], None]) -> Path:
     """Create ``path`` by ``write(tmp)`` on a temporary file in the same folder, then rename.
 
     A failed or interrupted write leaves no file at ``path``: the temporary file is removed on
-    any exception, SIGTERM included (the CLI turns it into ``SystemExit``,
-    :func:`hypoidlab.cli.exit_cleanly_on_sigterm`); only a process killed outright (SIGKILL, power
-    loss) leaves the hidden ``.<name>.*.tmp``. Nothing half-written ever looks like a valid
-    output. The data are flushed to disk (fsync) before the rename, and the folder after it. The
-    file gets mode 0644."""
+    any exception, and by :func:`stop_on_signal` on SIGTERM, SIGINT or SIGHUP (installed by the
+    CLI); only a process killed outright (SIGKILL, power loss) leaves the hidden
+    ``.<name>.*.tmp``. Nothing half-written ever looks like a valid output. The data are flushed
+    to disk (fsync) before the rename, and the folder after it. The file gets mode 0644."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
+    _WRITING.add(tmp)
     try:
         write(tmp)
         os.chmod(tmp, 0o644)  # mkstemp creates 0600; outputs are ordinary readable files
@@ -162,6 +188,8 @@ def write_atomic(path: str | os.PathLike, write: Callable[[str], None]) -> Path:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+    finally:
+        _WRITING.discard(tmp)
     dir_fd = os.open(path.parent, os.O_RDONLY)  # the rename itself on disk too
     try:
         os.fsync(dir_fd)
