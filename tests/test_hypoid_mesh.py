@@ -268,10 +268,12 @@ def test_straight_bevel_tooth_is_a_cantilever_on_an_elastic_foundation():
 
 
 def test_stage_writes_complete_artefact(tmp_path, capsys):
+    import json
+
     import xarray as xr
 
     from hypoidlab.cli import main
-    from hypoidlab.io import read_artefact, variable, write_artefact
+    from hypoidlab.io import file_sha256, read_artefact, variable, write_artefact
 
     sb = SyntheticBevel(twist=4.0)
     drive, coast = sb.flanks(4, 5, u0=0.1)
@@ -341,13 +343,6 @@ def test_stage_writes_complete_artefact(tmp_path, capsys):
     # the verification stage on these artefacts (the ring as the "pinion", the coast-loaded ring
     # relabelled as the "gear", each relabelled as its own refined level) and two synthetic meshing
     # artefacts whose TVMS at 2000 N m differ by a known factor
-    roll = np.linspace(0, 1, 8, endpoint=False)
-    tvms = 7e8 * (1 + 0.1 * np.cos(2 * np.pi * roll))
-    for name, f in (("base", 1.0), ("refined", 0.98), ("far", 0.95)):
-        xr.Dataset({"tvms": (("load", "roll"), np.stack([0.5 * tvms, f * tvms]), {"units": "N m-1"})},
-                   coords={"load": [1000.0, 2000.0], "roll": roll},
-                   attrs={"hypoidlab_kind": "meshing"}).to_netcdf(tmp_path / f"m_{name}.nc")
-
     def relabel(src, name, **attrs):  # the same FE numbers under another member / mesh level
         d = read_artefact(src)
         d.attrs.update(attrs)
@@ -357,6 +352,15 @@ def test_stage_writes_complete_artefact(tmp_path, capsys):
     gear = relabel(out_c, "cg.nc", member="gear")
     pin_ref = relabel(out, "cp_ref.nc", refinement=1.5)
     gear_ref = relabel(out_c, "cg_ref.nc", member="gear", refinement=1.5)
+    roll = np.linspace(0, 1, 8, endpoint=False)
+    tvms = 7e8 * (1 + 0.1 * np.cos(2 * np.pi * roll))
+    for name, f, made_from in (("base", 1.0, (out, gear)), ("refined", 0.98, (pin_ref, gear_ref)),
+                               ("far", 0.95, (pin_ref, gear_ref))):
+        xr.Dataset({"tvms": (("load", "roll"), np.stack([0.5 * tvms, f * tvms]), {"units": "N m-1"})},
+                   coords={"load": [1000.0, 2000.0], "roll": roll},
+                   attrs={"hypoidlab_kind": "meshing",  # the provenance of an LTCA on these compliances
+                          "hypoidlab_inputs_sha256": json.dumps([file_sha256(c) for c in made_from])},
+                   ).to_netcdf(tmp_path / f"m_{name}.nc")
     ver = ["hypoid-verify", "--params", '{"load": 2000}', "--compliance-pinion", str(out),
            "--compliance-pinion-refined", pin_ref, "--compliance-gear", gear,
            "--compliance-gear-refined", gear_ref, "--meshing", str(tmp_path / "m_base.nc")]
@@ -368,6 +372,11 @@ def test_stage_writes_complete_artefact(tmp_path, capsys):
                      "--out", str(tmp_path / "bad.nc")]) == 2
         assert message in capsys.readouterr().err
         assert not (tmp_path / "bad.nc").exists()
+    # the two LTCAs swapped: each must come from the compliances of its own level
+    swapped = [str(tmp_path / "m_refined.nc") if a == str(tmp_path / "m_base.nc") else a for a in ver]
+    assert main([*swapped, "--meshing-refined", str(tmp_path / "m_base.nc"),
+                 "--out", str(tmp_path / "bad.nc")]) == 2
+    assert "not from the base pinion compliance" in capsys.readouterr().err
     assert main([*ver, "--meshing-refined", str(tmp_path / "m_refined.nc"),
                  "--out", str(tmp_path / "v.nc")]) == 0
     v = read_artefact(tmp_path / "v.nc", kind="hypoid-verification")

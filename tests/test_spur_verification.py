@@ -27,15 +27,21 @@ def chain(tmp_path_factory):
     ltca = dict(spur["ltca"], loads=[1.0, 200.0])
     verify = dict(spur["verify"], torque=210.0)
     geometry, compliance, meshing = work / "geometry.nc", work / "compliance.nc", work / "meshing.nc"
+    # the second FE level is a coarser one here (half the elements, 22 s instead of ~4 min for the
+    # 1.5x refined mesh): the refinement study itself is checked by the study DAG
+    coarse, meshing_coarse = work / "compliance_coarse.nc", work / "meshing_coarse.nc"
     steps = [
         ["spur-geometry", "--params", json.dumps(spur["geometry"]), "--case", CASE, "--out", str(geometry)],
         ["spur-compliance", "--params", json.dumps(spur["fe"]), "--geometry", str(geometry),
          "--out", str(compliance)],
+        ["spur-compliance", "--params", json.dumps(spur["fe"]), "--geometry", str(geometry),
+         "--refinement", "0.5", "--out", str(coarse)],
         ["spur-ltca", "--params", json.dumps(ltca), "--geometry", str(geometry), "--compliance",
          str(compliance), "--out", str(meshing)],
-        # the refined-mesh input is the base mesh here: convergence is checked by the study DAG
+        ["spur-ltca", "--params", json.dumps(ltca), "--geometry", str(geometry), "--compliance",
+         str(coarse), "--out", str(meshing_coarse)],
         ["spur-verify", "--params", json.dumps(verify), "--geometry", str(geometry), "--meshing",
-         str(meshing), "--meshing-refined", str(meshing), "--out", str(work / "verification.nc")],
+         str(meshing), "--meshing-refined", str(meshing_coarse), "--out", str(work / "verification.nc")],
     ]
     for argv in steps:
         assert main(argv) == 0, argv[0]
@@ -193,10 +199,26 @@ def test_iso_reference_takes_the_low_load_correction(chain, verification):
     light = work / "verification_light.nc"
     verify = dict(spur["verify"], torque=1.05)  # the 1 N/mm load of the chain (T2 = w b d2/2)
     assert main(["spur-verify", "--params", json.dumps(verify), "--geometry", str(work / "geometry.nc"),
-                 "--meshing", str(work / "meshing.nc"), "--meshing-refined", str(work / "meshing.nc"),
+                 "--meshing", str(work / "meshing.nc"), "--meshing-refined", str(work / "meshing_coarse.nc"),
                  "--out", str(light)]) == 0
     low = read_artefact(light)
     assert float(low["iso_line_load"]) == pytest.approx(1e3, rel=1e-12)
     assert float(verification["iso_line_load"]) == pytest.approx(200e3, rel=1e-12)
     ratio = float(low["iso_mesh_stiffness"]) / float(verification["iso_mesh_stiffness"])
     assert ratio == pytest.approx((1e3 / 100e3) ** 0.25, rel=1e-12)
+
+
+def test_verification_inputs_are_refused_before_any_work(chain, capsys):
+    """One LTCA given as both mesh levels, and a compared torque that is not a stored load (never
+    the nearest one instead), stop the stage with a message; nothing is written."""
+    work, spur = chain["work"], load_yaml("config/config.yaml")["spur"]
+    bad = work / "bad.nc"
+    base = ["spur-verify", "--geometry", str(work / "geometry.nc"), "--meshing", str(work / "meshing.nc")]
+    capsys.readouterr()
+    assert main([*base, "--params", json.dumps(spur["verify"]), "--meshing-refined",
+                 str(work / "meshing.nc"), "--out", str(bad)]) == 2
+    assert "computed from the same inputs" in capsys.readouterr().err
+    assert main([*base, "--params", json.dumps(dict(spur["verify"], torque=200.0)), "--meshing-refined",
+                 str(work / "meshing_coarse.nc"), "--out", str(bad)]) == 2
+    assert "load 200 N m is not in the artefact" in capsys.readouterr().err
+    assert not bad.exists()

@@ -13,15 +13,16 @@ properties:
     exclusiveMinimum: 0
     default: null
     description: >
-      gear torque (N m) of the meshing artefact's load at which the curves are compared; the
-      nearest stored load is used; null = the largest stored load
+      gear torque (N m) of the meshing artefact's load at which the curves are compared: one of
+      the stored loads (to 1e-9 relative; T2 = w b d2/2 of a line load w of spur.ltca.loads,
+      checked by the stage before any work); null = the largest stored load
   alternation_torque:
     type: [number, "null"]
     exclusiveMinimum: 0
     default: null
     description: >
       gear torque (N m) of the load whose load sharing is checked against the contact-ratio
-      boundaries (nearest stored load); null = the smallest stored load, the one nearest the
+      boundaries (one of the stored loads, as torque); null = the smallest stored load, the one nearest the
       rigid-body contact the contact ratio describes (the error at every load is stored too)
   min_load_share:
     type: number

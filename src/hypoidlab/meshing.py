@@ -80,6 +80,16 @@ def load_index(values, load: float, source: str, hint: str = "") -> int:
     return int(hit[0])
 
 
+def load_or_largest(values, load: float | None, source: str, hint: str = "") -> int:
+    """:func:`load_index` of ``load``, or the index of the largest stored load when it is None."""
+    if load is None:
+        values = np.asarray(values, dtype=float)
+        if values.size == 0:
+            raise ArtefactError(f"{source}: no loads stored")
+        return int(np.argmax(values))
+    return load_index(values, load, source, hint)
+
+
 def mesh_period(z_pinion: int) -> float:
     """Pinion roll angle of one mesh cycle, 2π/z1 (rad)."""
     return 2.0 * np.pi / z_pinion

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..meshing import load_or_largest
 from .style import DOUBLE_COLUMN, TO_DEGREE, TO_MILLIMETRE, TO_MN_PER_M
 
 #: names under which the meshing artefact may store the per-cell force map
@@ -27,12 +28,6 @@ def force_map_variable(mesh):
         if name in mesh:
             return mesh[name]
     raise KeyError(f"meshing artefact has no per-cell force map (looked for {', '.join(FORCE_MAP_NAMES)})")
-
-
-def select_load(mesh, torque=None) -> int:
-    """Index of the stored load nearest ``torque`` (N m); None = the largest."""
-    loads = np.asarray(mesh["load"].values, float)
-    return int(np.argmax(loads)) if torque is None else int(np.argmin(np.abs(loads - torque)))
 
 
 def select_roll(mesh, load_index: int, roll_index=None) -> int:
@@ -57,7 +52,7 @@ def meshing_force_figure(mesh, geometry, torque=None, roll_index=None, min_share
     import matplotlib.pyplot as plt
 
     fmap = force_map_variable(mesh)
-    il = select_load(mesh, torque)
+    il = load_or_largest(mesh["load"].values, torque, "spur meshing artefact")
     ir = select_roll(mesh, il, roll_index)
     forces = np.asarray(fmap.values[il, ir], float)  # (pair, nu, nv)
     pos = np.asarray(geometry["pinion_position"].values, float)  # (nu, nv, 3)

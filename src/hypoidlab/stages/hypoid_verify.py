@@ -23,7 +23,8 @@ import sys
 import numpy as np
 
 from ..contact.hypoid_mesh import reciprocity_measures
-from ..io import ArtefactError, read_artefact, variable, write_artefact
+from ..io import ArtefactError, read_artefact, require_made_from, variable, write_artefact
+from ..meshing import load_index
 from ._common import ACCEPTANCE_FLAGS, add_params_argument, stage_params
 
 KIND = "hypoid-verification"
@@ -48,13 +49,11 @@ def add_arguments(parser):
 
 
 def tvms_at(ds, load: float, path: str = "meshing") -> np.ndarray:
-    """TVMS over the roll (N/m) of the stored load equal to ``load`` (N m, relative 1e-6)."""
+    """TVMS over the roll (N/m) of the stored load equal to ``load`` (N m,
+    :func:`hypoidlab.meshing.load_index`)."""
     if "tvms" not in ds or "load" not in ds.coords:
         raise ArtefactError(f"{path}: missing 'tvms' (load, roll) or the 'load' coordinate")
-    loads = ds["load"].values.astype(float)
-    k = int(np.argmin(np.abs(loads - load)))
-    if abs(loads[k] - load) > 1e-6 * load:
-        raise ArtefactError(f"{path}: no load case at {load} N m (stored: {loads.tolist()})")
+    k = load_index(ds["load"].values, load, path, " (config hypoid.verify.load)")
     tv = np.asarray(ds["tvms"].values[k], float)
     if not np.all(np.isfinite(tv)) or np.any(tv <= 0):
         raise ArtefactError(f"{path}: TVMS at {load} N m is not finite and positive")
@@ -104,8 +103,12 @@ def run(args):
         if not np.array_equal(c["offset"], offs):
             raise ArtefactError(f"{key[0]} {key[1]} compliance has tooth offsets {c['offset'].tolist()}, "
                                 f"expected {offs.tolist()}")
-    tv = {lev: tvms_at(read_artefact(p, kind="meshing"), load, p)
-          for lev, p in zip(LEVELS, (args.meshing, args.meshing_refined))}
+    tv = {}
+    for lev, path, suffix in zip(LEVELS, (args.meshing, args.meshing_refined), ("", "_refined")):
+        mesh = read_artefact(path, kind="meshing")
+        for m in MEMBERS:  # each LTCA on the compliances of its own mesh level
+            require_made_from(mesh, path, getattr(args, f"compliance_{m}{suffix}"), f"{lev} {m} compliance")
+        tv[lev] = tvms_at(mesh, load, path)
     stats = {lev: (float(tv[lev].mean()), float(tv[lev].min()), float(tv[lev].max())) for lev in LEVELS}
     change = [stats["refined"][k] / stats["base"][k] - 1.0 for k in range(3)]
 

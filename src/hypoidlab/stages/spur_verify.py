@@ -27,6 +27,7 @@ import sys
 import numpy as np
 
 from ..io import ArtefactError
+from ..meshing import load_index, load_or_largest
 from ._common import ACCEPTANCE_FLAGS
 
 REFERENCES = (
@@ -263,13 +264,6 @@ def add_arguments(parser):
     parser.add_argument("--out", required=True, help="output artefact (verification.nc)")
 
 
-def _select_load(ds, torque, source: str) -> int:
-    loads = np.asarray(ds["load"].values, float)
-    if loads.size == 0:
-        raise ArtefactError(f"{source}: no loads stored")
-    return int(np.argmax(loads)) if torque is None else int(np.argmin(np.abs(loads - torque)))
-
-
 def _load_share(mesh, il: int) -> np.ndarray:
     """Share of the normal force per pair (roll × pair) at load index ``il``."""
     if "load_sharing" in mesh:
@@ -310,9 +304,10 @@ def verify(pair, mesh, refined, params: dict):
     if int(refined.attrs["z_pinion"]) != z1 or int(refined.attrs["z_gear"]) != data.gear.z:
         raise ArtefactError("refined meshing artefact is for another gear pair than the base one")
     period = mesh_period(z1)
-    il = _select_load(mesh, params["torque"], "meshing artefact")
+    il = load_or_largest(mesh["load"].values, params["torque"], "meshing artefact",
+                         " (config spur.verify.torque: a gear torque of the spur LTCA's loads)")
     torque = float(mesh["load"].values[il])
-    il_ref = _select_load(refined, torque, "refined meshing artefact")
+    il_ref = load_index(refined["load"].values, torque, "refined meshing artefact")
     roll = np.asarray(mesh["roll"].values, float)
     phi = roll + params["roll_offset"]
 
@@ -386,7 +381,8 @@ def verify(pair, mesh, refined, params: dict):
             found = count_boundaries(roll, counts, period)
         errs_by_load.append(boundary_errors(found, b_th, period))
     il_alt = (int(np.argmin(loads)) if params["alternation_torque"] is None
-              else int(np.argmin(np.abs(loads - params["alternation_torque"]))))
+              else load_index(loads, params["alternation_torque"], "meshing artefact",
+                              " (config spur.verify.alternation_torque)"))
     errs = errs_by_load[il_alt]
     alt_err = float(max(errs["in"].max(), errs["out"].max()))
     alt_by_load = np.array([max(e["in"].max(), e["out"].max()) for e in errs_by_load])
@@ -620,7 +616,7 @@ def table(ds) -> str:
 
 def run(args):
     from ..geometry.spur import load_pair
-    from ..io import read_artefact, write_artefact
+    from ..io import read_artefact, require_made_from, write_artefact
     from ..meshing import KIND as MESHING_KIND
     from ..meshing import validate_meshing
     from ._common import stage_params
@@ -629,6 +625,12 @@ def run(args):
     geo = read_artefact(args.geometry, kind="spur-geometry")
     mesh = validate_meshing(read_artefact(args.meshing, kind=MESHING_KIND), args.meshing)
     refined = validate_meshing(read_artefact(args.meshing_refined, kind=MESHING_KIND), args.meshing_refined)
+    for ds, path in ((mesh, args.meshing), (refined, args.meshing_refined)):
+        require_made_from(ds, path, args.geometry, "geometry artefact")
+    made_from = [d.attrs.get("hypoidlab_inputs_sha256") for d in (mesh, refined)]
+    if made_from[0] is not None and made_from[0] == made_from[1]:
+        raise ArtefactError(f"{args.meshing} and {args.meshing_refined} were computed from the same inputs "
+                            "(the same FE compliance): the refined LTCA must use the refined compliance")
     pair = load_pair(geo)
     ds = verify(pair, mesh, refined, params)
     print(table(ds), file=sys.stderr, flush=True)
