@@ -123,6 +123,14 @@ def test_sweep_chunks_gather_and_classify(artefacts, omega_chunks, capsys):
                  "--out", str(d / "mixed.nc")]) == 2
     assert "chunks of different hypoidlab_config_sha256" in capsys.readouterr().err
     assert not (d / "mixed.nc").exists()
+    # nor one integrated from another meshing/Fourier pair (its provenance names other inputs)
+    foreign = read_artefact(outs[1])
+    foreign.attrs["hypoidlab_inputs_sha256"] = json.dumps(["0" * 64, "1" * 64])
+    foreign.to_netcdf(d / "omega_c1_foreign.nc")
+    assert main(["dynamics-gather", "--params", artefacts[3], "--chunks", outs[0],
+                 str(d / "omega_c1_foreign.nc"), "--out", str(d / "mixed.nc")]) == 2
+    assert "chunks of different hypoidlab_inputs_sha256" in capsys.readouterr().err
+    assert not (d / "mixed.nc").exists()
 
 
 def test_regime_map_and_response(artefacts):

@@ -14,7 +14,14 @@ import pytest
 import xarray as xr
 
 from hypoidlab import __version__
-from hypoidlab.io import ArtefactError, config_hash, read_artefact, require_made_from, write_artefact
+from hypoidlab.io import (
+    ArtefactError,
+    config_hash,
+    read_artefact,
+    require_common_origin,
+    require_made_from,
+    write_artefact,
+)
 
 
 def _dataset():
@@ -73,6 +80,16 @@ def test_an_artefact_of_another_input_is_refused(tmp_path):
         require_made_from(ds, out, other, "case")
     bare = read_artefact(_write(tmp_path / "bare.nc"))
     require_made_from(bare, "bare.nc", other, "case")  # no recorded inputs: nothing to check
+    # two artefacts of one case (blank and surfaces) share it; one of another case does not
+    settings = tmp_path / "settings.nc"
+    settings.write_bytes(b"settings")
+    blank = read_artefact(_write(tmp_path / "blank.nc", inputs=[copy]))
+    surfaces = read_artefact(_write(tmp_path / "surfaces2.nc", inputs=[case, settings]))
+    require_common_origin(blank, "blank.nc", surfaces, "surfaces2.nc", "case file")
+    foreign = read_artefact(_write(tmp_path / "blank_other.nc", inputs=[other]))
+    with pytest.raises(ArtefactError, match=r"blank_other\.nc and surfaces2\.nc were not made from the same"):
+        require_common_origin(foreign, "blank_other.nc", surfaces, "surfaces2.nc", "case file")
+    require_common_origin(bare, "bare.nc", surfaces, "surfaces2.nc", "case file")
 
 
 def test_missing_input_is_refused_and_nothing_written(tmp_path):

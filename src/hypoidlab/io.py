@@ -238,6 +238,16 @@ def require_made_from(ds: xr.Dataset, path: str | os.PathLike, source: str | os.
                             f"differs): rebuild it from this {what}, or give the {what} it was made from")
 
 
+def require_common_origin(a: xr.Dataset, path_a, b: xr.Dataset, path_b, what: str) -> None:
+    """Stop unless the artefacts ``a`` (read from ``path_a``) and ``b`` share an input file by
+    content (e.g. a blank and the surfaces both made from one case file), as their provenance
+    records; ``what`` names the expected common input. Artefacts recording no inputs pass."""
+    ra, rb = (json.loads(d.attrs.get("hypoidlab_inputs_sha256", "[]") or "[]") for d in (a, b))
+    if ra and rb and not set(ra) & set(rb):
+        raise ArtefactError(f"{path_a} and {path_b} were not made from the same {what}: rebuild them "
+                            "from one")
+
+
 def variable(data, dims, units: str, long_name: str, **attrs) -> xr.Variable:
     """Shorthand for an ``xr.Variable`` with the mandatory CF attributes."""
     return xr.Variable(dims, np.asarray(data), attrs={"units": units, "long_name": long_name, **attrs})

@@ -43,9 +43,10 @@ def concatenate(chunks: list[xr.Dataset]) -> xr.Dataset:
     got = [int(d.attrs["chunk"]) for d in chunks]
     if got != list(range(n)):
         raise ArtefactError(f"sweep '{chunks[0].attrs['sweep']}': chunks {got} given, expected 0..{n - 1}")
-    # the same sweep, and the same settings: every chunk's stage parameters hash alike (chunks of
-    # another configuration, e.g. another damping ratio or range, must not be joined)
-    for key in ("sweep", "load", "fourier_order", "hypoidlab_config_sha256"):
+    # the same sweep, the same settings and the same model: every chunk's stage parameters hash
+    # alike (chunks of another configuration, e.g. another damping ratio or range, must not be
+    # joined), and so do its inputs (the meshing and Fourier artefacts it was integrated from)
+    for key in ("sweep", "load", "fourier_order", "hypoidlab_config_sha256", "hypoidlab_inputs_sha256"):
         vals = {str(d.attrs.get(key)) for d in chunks}
         if len(vals) > 1:
             raise ArtefactError(f"chunks of different {key}: {sorted(vals)}")

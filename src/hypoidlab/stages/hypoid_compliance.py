@@ -29,7 +29,7 @@ import numpy as np
 from ..config import ConfigError
 from ..contact.hypoid_mesh import MeshSpec, Support, hypoid_compliance
 from ..geometry.grid import FlankGrid
-from ..io import ArtefactError, config_hash, read_artefact, variable, write_artefact
+from ..io import ArtefactError, config_hash, read_artefact, require_common_origin, variable, write_artefact
 from ._common import Progress, add_params_argument, stage_params
 
 KIND = "hypoid-compliance"
@@ -127,6 +127,7 @@ def run(args):
     progress = Progress(f"hypoid-compliance {args.member}", 4)
     surfaces = read_artefact(args.surfaces, kind="hypoid-surfaces")
     blank = read_artefact(args.blank, kind="hypoid-blank")
+    require_common_origin(blank, args.blank, surfaces, args.surfaces, "case file")
     drive, coast, lifts = read_flanks(surfaces, args.member, args.surfaces)
     fillets, fillet_status = read_fillets(surfaces, args.member)
     for side, st in fillet_status.items():

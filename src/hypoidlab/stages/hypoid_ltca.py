@@ -328,6 +328,10 @@ def run(args):
     blank = read_artefact(args.blank, kind="hypoid-blank")
     require_made_from(surfaces, args.surfaces, args.case, "case")
     require_made_from(blank, args.blank, args.case, "case")
+    tca_ds = None
+    if args.tca:
+        tca_ds = read_artefact(args.tca, kind="hypoid-tca")
+        require_made_from(tca_ds, args.tca, args.case, "case")
     E, nu = float(blank["youngs_modulus"]), float(blank["poisson_ratio"])
     model, fe = build_model(surfaces, comp_p, comp_g, E, nu, params)
     boundary = boundary_from(surfaces, pair, params["side"])
@@ -340,10 +344,9 @@ def run(args):
         raise ArtefactError(str(exc)) from exc
     ds = meshing_dataset(res, model, pair, blank, surfaces, params, fe)
     inputs = [args.case, args.surfaces, args.compliance_pinion, args.compliance_gear, args.blank]
-    if args.tca:
+    if tca_ds is not None:
         import xarray as xr
 
-        tca_ds = read_artefact(args.tca, kind="hypoid-tca")
         extra = tca_comparison(tca_ds, params["side"], ds["roll"].values, pair.pinion.z)
         ds = ds.assign({k: xr.Variable(dims, v, {"units": u, "long_name": n})
                         for k, (dims, v, u, n) in extra.items()})
