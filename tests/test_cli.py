@@ -1,5 +1,7 @@
 """The command line: version, and the stage list of the help in workflow order."""
 
+import os
+import re
 import signal
 import subprocess
 import sys
@@ -76,3 +78,28 @@ def test_sigterm_inside_the_netcdf_library_exits(tmp_path):
     proc.terminate()
     assert proc.wait(timeout=60) == 143
     assert list(tmp_path.iterdir()) == []
+
+
+def test_outputs_checked_before_any_work(tmp_path, capsys):
+    """An output that is a folder, lies in a folder that cannot be written, is one of the inputs
+    or is given twice stops the stage before it reads anything, naming the option."""
+    from hypoidlab.cli import main
+
+    case = tmp_path / "case.yaml"
+    case.write_text("name: x\n")
+    (tmp_path / "locked").mkdir(mode=0o500)
+    base = ["fourier", "--params", "{}", "--meshing", str(case)]
+    csv = ["--tvms-csv", str(tmp_path / "k.csv"), "--lte-csv", str(tmp_path / "e.csv")]
+    cases = [
+        ([*base, "--out", str(tmp_path), *csv], "--out .* is a folder"),
+        ([*base, "--out", str(case), *csv], "--out .*case.yaml is also the input --meshing"),
+        ([*base, "--out", str(tmp_path / "f.nc"), "--tvms-csv", str(tmp_path / "k.csv"),
+          "--lte-csv", str(tmp_path / "k.csv")], "--lte-csv and --tvms-csv are the same file"),
+    ]
+    if os.geteuid() != 0:  # root writes anywhere
+        cases.append(([*base, "--out", str(tmp_path / "locked" / "sub" / "f.nc"), *csv],
+                      "cannot write into .*locked"))
+    for argv, message in cases:
+        assert main(argv) == 2
+        assert re.search(message, capsys.readouterr().err)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.yaml", "locked"]

@@ -95,6 +95,11 @@ def test_malformed_yaml_named(tmp_path):
     f.write_text("module: [3.0\nteeth: 5\n")
     with pytest.raises(ConfigError, match=r"case.yaml: not valid YAML"):
         parse_params(f"@{f}")
+    f.write_bytes(b"\x89HDF\r\n\x1a\n\x00\xff")  # an artefact given as a case file
+    with pytest.raises(ConfigError, match=r"case.yaml: not a YAML text file"):
+        parse_params(f"@{f}")
+    with pytest.raises(ConfigError, match="is a folder, not a config file"):
+        parse_params(f"@{tmp_path}")
 
 
 def test_contact_refinement_one_factor_or_two():

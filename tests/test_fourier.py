@@ -331,6 +331,26 @@ def test_stage_phase_is_that_of_the_roll_angle(tmp_path):
         np.testing.assert_allclose(ds["lte_mean"].values[l, 7], -1e-8 * t, atol=1e-17)
 
 
+def test_stage_refuses_the_other_gear_and_leaves_no_table(tmp_path, capsys, monkeypatch):
+    """config fourier.meshing must name the pair the artefact holds; a failed netCDF write takes
+    the tables already written with it."""
+    import xarray as xr
+
+    rc, _ = run_stage(tmp_path, synthetic_meshing(), meshing="spur")
+    assert rc == 2 and "a hypoid pair, config fourier.meshing says 'spur'" in capsys.readouterr().err
+    assert not (tmp_path / "fourier").exists()
+
+    def full_disk(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", full_disk)  # the input is written already
+    out = tmp_path / "fourier"
+    rc = main(["fourier", "--params", "{}", "--meshing", str(tmp_path / "meshing.nc"), "--out",
+               str(out / "c.nc"), "--tvms-csv", str(out / "k.csv"), "--lte-csv", str(out / "e.csv")])
+    assert rc == 1 and "No space left on device" in capsys.readouterr().err
+    assert sorted(p.name for p in out.iterdir()) == []
+
+
 def test_stage_reads_only_meshing_kind(tmp_path, capsys):
     ds = synthetic_meshing()
     src = tmp_path / "other.nc"

@@ -19,6 +19,7 @@ import os
 import pkgutil
 import signal
 import sys
+from pathlib import Path
 
 from . import __version__, stages
 from .config import ConfigError
@@ -83,12 +84,41 @@ def stop_cleanly_on_signals() -> None:
         signal.signal(sig, stop_on_signal)
 
 
+def check_outputs(args: argparse.Namespace) -> None:
+    """Before any work: every output (``--out``, ``--*-csv``) can be written — not a folder, its
+    folder creatable and writable — and none is also one of the stage's input files."""
+    option = lambda key: "--" + key.replace("_", "-")  # noqa: E731
+    outs = {k: Path(v) for k, v in vars(args).items()
+            if (k == "out" or k.endswith("_csv")) and isinstance(v, str)}
+    ins = {}
+    for k, v in vars(args).items():
+        for item in v if isinstance(v, list) else [v]:
+            if k not in outs and isinstance(item, str) and Path(item).is_file():
+                ins[Path(item).resolve()] = k
+    seen = {}
+    for key, path in outs.items():
+        if path.is_dir():
+            raise ConfigError(f"{option(key)} {path}: is a folder (give the file to write)")
+        folder = path.resolve().parent
+        while not folder.exists():
+            folder = folder.parent
+        if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
+            raise ConfigError(f"{option(key)} {path}: cannot write into {folder}")
+        if path.resolve() in ins:
+            raise ConfigError(f"{option(key)} {path} is also the input {option(ins[path.resolve()])}: "
+                              "it would be overwritten")
+        if path.resolve() in seen:
+            raise ConfigError(f"{option(key)} and {option(seen[path.resolve()])} are the same file {path}")
+        seen[path.resolve()] = key
+
+
 def main(argv: list[str] | None = None) -> int:
     stop_cleanly_on_signals()
     argv = sys.argv[1:] if argv is None else list(argv)
     stage = next((a for a in argv if not a.startswith("-")), None)
     args = build_parser(stage if stage in _stage_modules() else None).parse_args(argv)
     try:
+        check_outputs(args)
         args._run(args)
     except (ConfigError, ArtefactError) as exc:
         print(f"hypoidlab {args.stage}: error: {exc}", file=sys.stderr)
@@ -96,6 +126,9 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # output piped into a reader that stopped (e.g. `| head`): not an error
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+    except OSError as exc:  # a file system failure while writing (disk full, permissions)
+        print(f"hypoidlab {args.stage}: error: {exc}", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -47,13 +47,17 @@ _Loader.add_implicit_resolver(
 def load_yaml(path: str | Path) -> dict:
     """A YAML (or JSON) file holding a mapping."""
     path = Path(path)
+    if path.is_dir():
+        raise ConfigError(f"{path} is a folder, not a config file")
     if not path.is_file():
         raise ConfigError(f"config file not found: {path}")
-    with path.open() as fh:
+    with path.open(encoding="utf-8") as fh:
         try:
             data = yaml.load(fh, Loader=_Loader)
         except yaml.YAMLError as exc:
             raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
+        except UnicodeDecodeError as exc:
+            raise ConfigError(f"{path}: not a YAML text file (UTF-8): {exc}") from exc
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: expected a mapping at top level")
     return data

@@ -221,7 +221,8 @@ def read_artefact(path: str | os.PathLike, kind: str | None = None) -> xr.Datase
         raise ArtefactError(f"cannot read artefact {path} (not a complete netCDF file?): {exc}") from exc
     if kind is not None and ds.attrs.get("hypoidlab_kind") != kind:
         raise ArtefactError(
-            f"{path}: expected a '{kind}' artefact, found '{ds.attrs.get('hypoidlab_kind', '')}'"
+            f"{path}: expected a '{kind}' artefact, found '{ds.attrs.get('hypoidlab_kind', '')}' (pass the "
+            f"{kind} artefact, or rebuild this one if an older version wrote it)"
         )
     return ds
 

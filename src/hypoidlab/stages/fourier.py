@@ -17,7 +17,7 @@ import numpy as np
 import xarray as xr
 
 from .. import fourier
-from ..io import read_artefact, variable, write_artefact, write_atomic
+from ..io import ArtefactError, read_artefact, variable, write_artefact, write_atomic
 from ..meshing import ATTRS, KIND, validate_meshing
 from ._common import add_params_argument, stage_params
 
@@ -184,10 +184,20 @@ def run(args):
     fourier.check_params(params)
     mesh = validate_meshing(read_artefact(args.meshing, kind=KIND), source=str(args.meshing))
     fourier.check_params(params, mesh.sizes["roll"])
+    if mesh.attrs.get("gear_kind") != params["meshing"]:
+        raise ArtefactError(f"{args.meshing} is the meshing artefact of a {mesh.attrs.get('gear_kind')} "
+                            f"pair, config fourier.meshing says '{params['meshing']}'")
     ds = build_dataset(mesh, params)
-    # the tables first: a complete netCDF artefact implies its tables were written
-    write_csv(coefficient_table(ds, "tvms"), args.tvms_csv)
-    write_csv(coefficient_table(ds, "lte"), args.lte_csv)
-    write_artefact(ds, args.out, title="Fourier series of mesh stiffness and loaded transmission error",
-                   stage="fourier", config_section=params, inputs=[args.meshing],
-                   references=REFERENCES, kind="fourier")
+    # the tables first: a complete netCDF artefact implies its tables were written; a failure
+    # removes the tables already written, so no output of a failed run is left
+    tables = (args.tvms_csv, args.lte_csv)
+    try:
+        for q, path in zip(("tvms", "lte"), tables):
+            write_csv(coefficient_table(ds, q), path)
+        write_artefact(ds, args.out, title="Fourier series of mesh stiffness and loaded transmission error",
+                       stage="fourier", config_section=params, inputs=[args.meshing],
+                       references=REFERENCES, kind="fourier")
+    except BaseException:
+        for path in tables:
+            Path(path).unlink(missing_ok=True)
+        raise
