@@ -412,6 +412,19 @@ def test_inconsistent_sections_stop_before_any_job(study, name, change, message)
     assert run.returncode != 0 and message in run.stdout + run.stderr, run.stderr[-3000:]
 
 
+def test_invalid_machine_settings_of_the_case_stop_before_any_job(study):
+    """The case's machine_settings are validated while the DAG is built, not first by the
+    machine-settings job."""
+    work, _ = study
+    case = yaml.safe_load((work / "config" / "cases" / "hypoid_truck.yaml").read_text())
+    case["machine_settings"]["pinion"]["edge_radius"] = -1.0
+    bad = work / "config" / "cases" / "truck_bad_settings.yaml"
+    bad.write_text(yaml.safe_dump(case))
+    run = _dry_run_with(work, "bad_settings", lambda c: c["hypoid"].update(case=str(bad)))
+    assert run.returncode != 0 and "machine_settings" in run.stdout + run.stderr, run.stderr[-3000:]
+    assert "edge_radius" in run.stdout + run.stderr
+
+
 def test_iso_f3_pair_through_the_quick_chain_keeps_the_tangency_te(study):
     """The ISO 23509 F.3 hypoid through the hypoid chain on the quick grids (11 × 15): the rigid UTE
     of the LTCA's cells follows the tangency TCA within 1″ at all 12 positions (measured 0.50″).

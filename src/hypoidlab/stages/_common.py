@@ -17,7 +17,8 @@ ACCEPTANCE_FLAGS = {"flag_values": np.array([0, 1], dtype=np.int8), "flag_meanin
 def add_params_argument(parser: argparse.ArgumentParser, section: str) -> None:
     parser.add_argument(
         "--params", required=True,
-        help=f"the '{section}' config section as JSON text, or @FILE (JSON/YAML)",
+        help=f"the '{section}' config section as JSON text, or @FILE (JSON/YAML); its keys, units "
+             "and allowed ranges are in config/schema/*.schema.yaml",
     )
 
 

@@ -36,8 +36,8 @@ def add_arguments(parser):
                         help="print every computed quantity as JSON keyed by ISO symbol (mm, degrees)")
     parser.add_argument("--out", help="write the blank artefact (netCDF, SI units) to this path")
     parser.add_argument("--params", default=None,
-                        help="the 'hypoid' config section as JSON text or @FILE (recorded as provenance; "
-                             "its 'case', if given, must name the same file as CASE)")
+                        help="JSON text or @FILE with the one key 'case' of config 'hypoid' (recorded as "
+                             "provenance; if given, it must name the same file as CASE)")
 
 
 def compute(case_path: str) -> tuple[dict, dict, dict]:
@@ -82,6 +82,9 @@ def to_dataset(case: dict, iso: dict, mass: dict) -> xr.Dataset:
 
 def run(args):
     params = parse_params(args.params) if args.params else {}
+    unknown = sorted(set(params) - {"case"})
+    if unknown:
+        raise ConfigError(f"blank --params: unknown keys {unknown} (allowed: 'case', the hypoid case file)")
     if "case" in params and Path(params["case"]).resolve() != Path(args.case).resolve():
         raise ConfigError(f"--params names case '{params['case']}' but CASE is '{args.case}'")
     if not args.json and not args.out:
