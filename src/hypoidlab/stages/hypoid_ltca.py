@@ -328,6 +328,12 @@ def run(args):
     blank = read_artefact(args.blank, kind="hypoid-blank")
     require_made_from(surfaces, args.surfaces, args.case, "case")
     require_made_from(blank, args.blank, args.case, "case")
+    side = params["side"]  # what the artefact is built from after the LTCA: present before it
+    for ds_, path, names in ((surfaces, args.surfaces, [f"gear_{side}_{k}" for k in ("h_low", "h_top", "v")]),
+                             (blank, args.blank, ["pinion_speed", "mass1", "mass2", "J1", "J2"])):
+        missing = [n for n in names if n not in ds_]
+        if missing:
+            raise ArtefactError(f"{path} lacks {', '.join(missing)} (rebuild it with this version)")
     tca_ds = None
     if args.tca:
         tca_ds = read_artefact(args.tca, kind="hypoid-tca")
