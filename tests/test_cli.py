@@ -103,3 +103,9 @@ def test_outputs_checked_before_any_work(tmp_path, capsys):
         assert main(argv) == 2
         assert re.search(message, capsys.readouterr().err)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["case.yaml", "locked"]
+    # option values that are no paths at all (JSON text longer than a file name) are not inputs
+    import argparse
+
+    from hypoidlab.cli import check_outputs
+
+    check_outputs(argparse.Namespace(params="{" + "x" * 400 + "}", out=str(tmp_path / "ok.nc")))

@@ -90,10 +90,16 @@ def check_outputs(args: argparse.Namespace) -> None:
     option = lambda key: "--" + key.replace("_", "-")  # noqa: E731
     outs = {k: Path(v) for k, v in vars(args).items()
             if (k == "out" or k.endswith("_csv")) and isinstance(v, str)}
+    def existing_file(text) -> bool:
+        try:
+            return isinstance(text, str) and Path(text).is_file()
+        except OSError:  # not a path at all (e.g. JSON text of --params longer than a file name)
+            return False
+
     ins = {}
     for k, v in vars(args).items():
         for item in v if isinstance(v, list) else [v]:
-            if k not in outs and isinstance(item, str) and Path(item).is_file():
+            if k not in outs and existing_file(item):
                 ins[Path(item).resolve()] = k
     seen = {}
     for key, path in outs.items():
