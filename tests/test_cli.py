@@ -28,24 +28,27 @@ def test_help_lists_every_stage_once_in_workflow_order():
     assert "spur-geometry -> spur-compliance -> spur-ltca -> spur-verify" in out
 
 
+def _stage_process(body: str, out) -> subprocess.Popen:
+    """A Python process with the CLI's signal handlers that runs ``body`` (sys.argv[1] = ``out``)."""
+    script = "import sys\nfrom hypoidlab.cli import stop_cleanly_on_signals\nstop_cleanly_on_signals()\n"
+    script += body
+    return subprocess.Popen([sys.executable, "-c", script, str(out)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
 @pytest.mark.parametrize("sig, status", [(signal.SIGTERM, 143), (signal.SIGINT, 130), (signal.SIGHUP, 129)])
 def test_a_signal_during_a_write_leaves_no_file(tmp_path, sig, status):
     """A stage cancelled (Snakemake, a cluster time limit, Ctrl-C, a closed terminal) while
     writing its artefact exits at once with 128 + signum and leaves neither the output nor the
     hidden temporary file."""
-    script = (
-        "import sys, time\n"
-        "from hypoidlab.cli import stop_cleanly_on_signals\n"
+    proc = _stage_process(
+        "import time\n"
         "from hypoidlab.io import write_atomic\n"
-        "stop_cleanly_on_signals()\n"
         "def slow(tmp):\n"
         "    open(tmp, 'w').write('half')\n"
         "    print('writing', flush=True)\n"
         "    time.sleep(60)\n"
-        "write_atomic(sys.argv[1], slow)\n"
-    )
-    proc = subprocess.Popen([sys.executable, "-c", script, str(tmp_path / "out.nc")],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        "write_atomic(sys.argv[1], slow)\n", tmp_path / "out.nc")
     assert proc.stdout.readline().strip() == "writing"
     assert len(list(tmp_path.iterdir())) == 1  # the temporary file exists while writing
     t0 = time.perf_counter()
@@ -59,17 +62,12 @@ def test_sigterm_inside_the_netcdf_library_exits(tmp_path):
     """SIGTERM while xarray/netCDF4 writes a real artefact (0.5 s into a write of ~3 s: the signal
     lands while the HDF5 library holds its lock; unwinding from there used to wait on that lock
     forever): the process exits as soon as the library returns, without a file left."""
-    script = (
-        "import sys, numpy as np, xarray as xr\n"
-        "from hypoidlab.cli import stop_cleanly_on_signals\n"
+    proc = _stage_process(
+        "import numpy as np, xarray as xr\n"
         "from hypoidlab.io import write_artefact\n"
-        "stop_cleanly_on_signals()\n"
         "x = np.random.default_rng(0).normal(size=(200, 250, 250))\n"
         "ds = xr.Dataset({'x': (('a', 'b', 'c'), x, {'units': '1', 'long_name': 'noise'})})\n"
-        "write_artefact(ds, sys.argv[1], title='t', stage='test', kind='fourier')\n"
-    )
-    proc = subprocess.Popen([sys.executable, "-c", script, str(tmp_path / "out.nc")],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        "write_artefact(ds, sys.argv[1], title='t', stage='test', kind='fourier')\n", tmp_path / "out.nc")
     deadline = time.monotonic() + 60
     while not any(p.name.endswith(".tmp") for p in tmp_path.iterdir()):
         assert time.monotonic() < deadline and proc.poll() is None
