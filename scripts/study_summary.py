@@ -228,7 +228,12 @@ def job_times(res: Path) -> None:
           f"({total_cpu / 60:.1f} min)")
     for f in [*sorted((res / "hypoid").glob("compliance_*.nc")), res / "spur" / "compliance.nc"]:
         if f.exists():
-            ds = read_artefact(f, kind="spur-compliance" if f.parent.name == "spur" else "hypoid-compliance")
+            kind = "spur-compliance" if f.parent.name == "spur" else "hypoid-compliance"
+            try:
+                ds = read_artefact(f, kind=kind)
+            except ArtefactError as exc:
+                print(f"{f.name}: {exc}; skipped")
+                continue
             peaks = {k: round(float(ds[k].max()) / 2**30, 2) for k in ds.data_vars if "peak_memory" in k}
             times = {k.replace("time_", ""): round(float(ds[k]), 2) for k in ds.data_vars if "time_" in k}
             print(f"{f.name}: peak memory (GiB) {peaks}; times (s) {times}")
