@@ -507,7 +507,8 @@ def test_stage_cli_and_figures_on_synthetic_artefacts(tmp_path):
     _write_meshing(data, tmp_path / "meshing.nc", 0.97, gds)
     _write_meshing(data, tmp_path / "refined.nc", 0.97 * 0.99, gds)
     out = tmp_path / "verification.nc"
-    params = json.dumps(load_yaml(ROOT / "config/quick.yaml")["spur"]["verify"])
+    # the compared torque must be one of the stored loads (60, 120 N m here)
+    params = json.dumps(dict(load_yaml(ROOT / "config/quick.yaml")["spur"]["verify"], torque=120.0))
     rc = main(["spur-verify", "--params", params, "--geometry", str(tmp_path / "geometry.nc"),
                "--meshing", str(tmp_path / "meshing.nc"), "--meshing-refined", str(tmp_path / "refined.nc"),
                "--out", str(out)])

@@ -21,6 +21,7 @@ of a whole-gear plane FE of each member (``reference.plane_fe``, section ``coupl
 from __future__ import annotations
 
 import functools
+import json
 import math
 import sys
 
@@ -627,8 +628,8 @@ def run(args):
     refined = validate_meshing(read_artefact(args.meshing_refined, kind=MESHING_KIND), args.meshing_refined)
     for ds, path in ((mesh, args.meshing), (refined, args.meshing_refined)):
         require_made_from(ds, path, args.geometry, "geometry artefact")
-    made_from = [d.attrs.get("hypoidlab_inputs_sha256") for d in (mesh, refined)]
-    if made_from[0] is not None and made_from[0] == made_from[1]:
+    made_from = [json.loads(d.attrs.get("hypoidlab_inputs_sha256", "[]") or "[]") for d in (mesh, refined)]
+    if made_from[0] and made_from[0] == made_from[1]:  # (artefacts recording no inputs pass)
         raise ArtefactError(f"{args.meshing} and {args.meshing_refined} were computed from the same inputs "
                             "(the same FE compliance): the refined LTCA must use the refined compliance")
     pair = load_pair(geo)
