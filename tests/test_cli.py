@@ -107,3 +107,15 @@ def test_outputs_checked_before_any_work(tmp_path, capsys):
     from hypoidlab.cli import check_outputs
 
     check_outputs(argparse.Namespace(params="{" + "x" * 400 + "}", out=str(tmp_path / "ok.nc")))
+
+
+def test_main_in_process_keeps_the_callers_signal_handlers(tmp_path):
+    """The CLI's handlers are for the stage's process: called in-process (as the tests do),
+    main() puts the caller's handlers back."""
+    from hypoidlab.cli import main
+
+    before = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)}
+    assert main(["fourier", "--params", "{}", "--meshing", str(tmp_path / "none.nc"), "--out",
+                 str(tmp_path / "f.nc"), "--tvms-csv", str(tmp_path / "k.csv"),
+                 "--lte-csv", str(tmp_path / "e.csv")]) == 2
+    assert {s: signal.getsignal(s) for s in before} == before

@@ -75,13 +75,12 @@ def build_parser(stage: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
-def stop_cleanly_on_signals() -> None:
+def stop_cleanly_on_signals() -> dict:
     """SIGTERM (Snakemake cancelling a job, a cluster scheduler's time limit), SIGINT (Ctrl-C) and
     SIGHUP stop the stage through :func:`hypoidlab.io.stop_on_signal`: the temporary file of an
     artefact being written is removed and the process exits with 128 + signum (143, 130, 129),
-    without a traceback and without a file left behind."""
-    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
-        signal.signal(sig, stop_on_signal)
+    without a traceback and without a file left behind. Returns the handlers it replaced."""
+    return {sig: signal.signal(sig, stop_on_signal) for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)}
 
 
 def check_outputs(args: argparse.Namespace) -> None:
@@ -90,6 +89,7 @@ def check_outputs(args: argparse.Namespace) -> None:
     option = lambda key: "--" + key.replace("_", "-")  # noqa: E731
     outs = {k: Path(v) for k, v in vars(args).items()
             if (k == "out" or k.endswith("_csv")) and isinstance(v, str)}
+
     def existing_file(text) -> bool:
         try:
             return isinstance(text, str) and Path(text).is_file()
@@ -119,7 +119,16 @@ def check_outputs(args: argparse.Namespace) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    stop_cleanly_on_signals()
+    previous = stop_cleanly_on_signals()
+    try:
+        return _main(argv)
+    finally:  # called in-process (the tests), the caller keeps its own handlers
+        for sig, handler in previous.items():
+            if handler is not None:  # None: a handler not installed from Python, left as it is
+                signal.signal(sig, handler)
+
+
+def _main(argv: list[str] | None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     stage = next((a for a in argv if not a.startswith("-")), None)
     args = build_parser(stage if stage in _stage_modules() else None).parse_args(argv)
