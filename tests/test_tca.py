@@ -153,7 +153,9 @@ def test_stages_write_consistent_artefacts(tmp_path, monkeypatch, capsys):
                          "tca": {"points_per_pitch": 6, "gap_field_points": 1, "ellipse_every": 3}})
     s, f, t = (str(tmp_path / n) for n in ("settings.nc", "surfaces.nc", "tca.nc"))
     assert main(["machine-settings", "--params", params, "--case", str(F3), "--out", s]) == 0
-    assert main(["surfaces", "--params", params, "--case", str(F3), "--settings", s, "--out", f]) == 0
+    # the coarse F.3 coast pinion (no synthesis iterations) is gridded on a reduced flank, and says so
+    with pytest.warns(RuntimeWarning, match="pinion coast flank: grid reduced after 2 retries"):
+        assert main(["surfaces", "--params", params, "--case", str(F3), "--settings", s, "--out", f]) == 0
     assert main(["tca", "--params", params, "--case", str(F3), "--settings", s, "--surfaces", f,
                  "--out", t]) == 0
     with xr.open_dataset(f) as su, xr.open_dataset(t) as tc:
