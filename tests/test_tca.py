@@ -422,3 +422,35 @@ def test_truck_coast_flank_synthesis_meets_design_targets():
     _check_design_targets(pair, "coast", d, dt, dt["path_angle"]["coast"])
     with pytest.raises(ConfigError, match="path_angle"):
         design_settings(pair, {"pinion": {"method": "synthesis"}}, dict(dt, path_angle={"coast": 200.0}))
+
+
+def test_synthesis_envelope_uses_the_configured_root_margin(tmp_path, monkeypatch, truck_ltca):
+    """The TE level of the synthesis is corrected on the flank bounds the surfaces stage grids:
+    config hypoid.geometry.root_margin reaches the envelope TCA (it was fixed at 0.03), and the
+    bounds it sets change the envelope amplitude."""
+    import json
+
+    from hypoidlab.cli import main
+
+    seen = []
+    original = S.working_bounds
+
+    def recording(*args, **kwargs):
+        seen.append(kwargs.get("root_margin"))
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(S, "working_bounds", recording)
+    params = json.dumps({"synthesis_iterations": 0, "root_margin": 0.2})
+    assert main(["machine-settings", "--params", params, "--case", str(F3),
+                 "--out", str(tmp_path / "settings.nc")]) == 0
+    assert seen and set(seen) == {0.2}
+    monkeypatch.undo()
+    from hypoidlab.geometry.hypoid.synthesis import envelope_amplitude
+
+    # the truck's synthesised drive flank: a gear flank bounded higher above its root shortens
+    # the contact of each pair, so the transfer points move up the TE parabolas (measured 7.98″
+    # at 0.03, 10.09″ at 0.3)
+    _, pair, d, _ = truck_ltca
+    low, high = (envelope_amplitude(pair, "drive", d["pinion"], d["gear"], root_margin=m)
+                 for m in (0.03, 0.3))
+    assert high > 1.1 * low, (low, high)

@@ -227,12 +227,18 @@ def read_artefact(path: str | os.PathLike, kind: str | None = None) -> xr.Datase
     return ds
 
 
+def recorded_inputs(ds: xr.Dataset) -> list[str]:
+    """sha256 of the input files an artefact was made from, as its provenance records them
+    (``hypoidlab_inputs_sha256``; empty for an artefact that records none)."""
+    return json.loads(ds.attrs.get("hypoidlab_inputs_sha256", "[]") or "[]")
+
+
 def require_made_from(ds: xr.Dataset, path: str | os.PathLike, source: str | os.PathLike, what: str) -> None:
     """Stop unless the file ``source`` (e.g. the case file given to a stage) is, by content, one
     of the inputs the artefact ``ds`` (read from ``path``) was made from, as its provenance
     (``hypoidlab_inputs_sha256``) records: an artefact of another gear is refused before any
     work. An artefact that records no inputs passes."""
-    recorded = json.loads(ds.attrs.get("hypoidlab_inputs_sha256", "[]") or "[]")
+    recorded = recorded_inputs(ds)
     if recorded and file_sha256(source) not in recorded:
         names = ", ".join(json.loads(ds.attrs.get("hypoidlab_inputs", "[]") or "[]"))
         raise ArtefactError(f"{path} was made from {names}, not from the {what} {source} (whose content "
@@ -243,7 +249,7 @@ def require_common_origin(a: xr.Dataset, path_a, b: xr.Dataset, path_b, what: st
     """Stop unless the artefacts ``a`` (read from ``path_a``) and ``b`` share an input file by
     content (e.g. a blank and the surfaces both made from one case file), as their provenance
     records; ``what`` names the expected common input. Artefacts recording no inputs pass."""
-    ra, rb = (json.loads(d.attrs.get("hypoidlab_inputs_sha256", "[]") or "[]") for d in (a, b))
+    ra, rb = recorded_inputs(a), recorded_inputs(b)
     if ra and rb and not set(ra) & set(rb):
         raise ArtefactError(f"{path_a} and {path_b} were not made from the same {what}: rebuild them "
                             "from one")

@@ -340,7 +340,7 @@ def run(args):
         require_made_from(tca_ds, args.tca, args.case, "case")
     E, nu = float(blank["youngs_modulus"]), float(blank["poisson_ratio"])
     model, fe = build_model(surfaces, comp_p, comp_g, E, nu, params)
-    boundary = boundary_from(surfaces, pair, params["side"])
+    boundary = boundary_from(surfaces, pair, side)
     prog = Progress("hypoid-ltca", params["n_roll"])
     try:
         res = run_hypoid_ltca(model, np.sort(loads), params["n_roll"], boundary,

@@ -581,7 +581,7 @@ def verify(pair, mesh, refined, params: dict):
                     base_pitch=data.base_pitch, pinion_base_radius=data.pinion.rb,
                     z_pinion=data.pinion.z, z_gear=data.gear.z, face_width=data.face_width,
                     n_figure_cycles=params["n_figure_cycles"], pair_tooth_source=tooth_source,
-                    limits_json=__import__("json").dumps(lim, sort_keys=True))
+                    limits_json=json.dumps(lim, sort_keys=True))
     return ds
 
 
@@ -617,7 +617,7 @@ def table(ds) -> str:
 
 def run(args):
     from ..geometry.spur import load_pair
-    from ..io import read_artefact, require_made_from, write_artefact
+    from ..io import read_artefact, recorded_inputs, require_made_from, write_artefact
     from ..meshing import KIND as MESHING_KIND
     from ..meshing import validate_meshing
     from ._common import stage_params
@@ -628,7 +628,7 @@ def run(args):
     refined = validate_meshing(read_artefact(args.meshing_refined, kind=MESHING_KIND), args.meshing_refined)
     for ds, path in ((mesh, args.meshing), (refined, args.meshing_refined)):
         require_made_from(ds, path, args.geometry, "geometry artefact")
-    made_from = [json.loads(d.attrs.get("hypoidlab_inputs_sha256", "[]") or "[]") for d in (mesh, refined)]
+    made_from = [recorded_inputs(d) for d in (mesh, refined)]
     if made_from[0] and made_from[0] == made_from[1]:  # (artefacts recording no inputs pass)
         raise ArtefactError(f"{args.meshing} and {args.meshing_refined} were computed from the same inputs "
                             "(the same FE compliance): the refined LTCA must use the refined compliance")
